@@ -14,6 +14,8 @@ add_library(spmtwin_io
   utf8.cc
   thresholds_file.cc
   as_built_file.cc
+  sweep_file.cc
+  sweep_csv.cc
 )
 add_library(spmtwin::io ALIAS spmtwin_io)
 target_link_libraries(spmtwin_io PUBLIC spmtwin::kin yaml-cpp fmt::fmt PRIVATE spmtwin_warnings)

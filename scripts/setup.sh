@@ -12,6 +12,8 @@ packages=(
   libosmesa6-dev libpng-dev                      # offscreen rendering, PNG output
   libgtest-dev libgmock-dev libbenchmark-dev     # tests and benchmarks
   python3-matplotlib python3-numpy python3-scipy  # plots from the CSV outputs; the fit of the paper_device preset
+  parallel                                       # GNU parallel: sweeps over local jobs or ssh hosts
+  slurmctld slurmd slurm-client munge            # Slurm: the sweep scripts' one-node test cluster
 )
 
 missing=()

@@ -66,6 +66,9 @@ def main(report):
     device_run = load(os.path.join(report, "paper_device_run", "summary.json"))
     w(table2_text(studies, pinned, device_run))
 
+    # Sweeps
+    w(sweeps_text(report))
+
     # Figures
     w("\n## Figures 10 and 11: orientation and error distributions\n")
     w("The nominal device (`pinned_self_rotation.yaml`, seed 1), phi against the truth:\n")
@@ -250,6 +253,67 @@ def ordering_text(one, device, every_passive):
 def shares_of(one, floor, name):
     return {m: max(0.0, one[name][m]["phi_std_rad"]["mean"] ** 2 - floor[m]["phi_std_rad"]["mean"] ** 2) ** 0.5
             for m in ["classic", "improved", "serial"]}
+
+
+def sweep_rows(merged, figure, scale=1.0, digits=3):
+    """Rows `| keys... | mean +- ci |` of one figure of a merged sweep."""
+    rows = []
+    for p in merged["points"]:
+        f = p["figures"].get(figure)
+        if f is None:
+            continue
+        ci = f["ci95_half_width"]
+        rows.append([p["keys"][k] for k in merged["keys"]] +
+                    [f"{f['mean'] * scale:.{digits}f} +- {(ci or 0.0) * scale:.{digits}f}"])
+    return rows
+
+
+def sweeps_text(report):
+    lines = []
+    w = lines.append
+    theta2B_path = os.path.join(report, "sweep_theta2B.json")
+    if os.path.exists(theta2B_path):
+        m = load(theta2B_path)
+        seeds = m["points"][0]["runs"]
+        w("## Studies: sweeps\n")
+        w(f"### The serial method against theta2B's encoder (`sweeps/theta2B_encoder.yaml`)\n")
+        w(f"The `paper_device` preset (Table 2's experiment) with leg B's elbow encoder's resolution and noise swept, "
+          f"{seeds} seeds a point (`spmtwin sweep`, merged per point; mean over the seeds with its 95 % interval, deg). "
+          f"The paper's device: 4096 counts, 0.03 deg (bold).\n")
+        std = {tuple(r[:2]): r[2] for r in sweep_rows(m, "methods.serial.phi_error_std_rad", DEG)}
+        mean = {tuple(r[:2]): r[2] for r in sweep_rows(m, "methods.serial.phi_error_mean_abs_rad", DEG)}
+        w("| counts/rev | noise (deg) | serial phi std | serial abs(phi mean) |")
+        w("| --- | --- | --- | --- |")
+        for key in std:
+            bold = key == ("4096", "0.03")
+            cell = (lambda t: f"**{t}**") if bold else (lambda t: t)
+            w(f"| {cell(key[0])} | {cell(key[1])} | {cell(std[key])} | {cell(mean.get(key, ''))} |")
+        best = min(std, key=lambda k: float(std[k].split()[0]))
+        lo, hi = (min(float(v.split()[0]) for v in std.values()), max(float(v.split()[0]) for v in std.values()))
+        under = [k for k in std if float(std[k].split()[0]) < 0.1]
+        w(f"\nThe serial std ranges over {lo:.3f}-{hi:.3f} deg across the grid, smallest ({std[best]} deg) at "
+          f"{best[0]} counts and {best[1]} deg of noise; the paper's encoder gives {std.get(('4096', '0.03'), '?')} deg. "
+          + (f"Under 0.1 deg: {', '.join(f'{k[0]} counts with {k[1]} deg' for k in under)}." if under else
+             "No encoder in the grid brings it under 0.1 deg: on this device the elbow's play and its magnet's "
+             "harmonic (the preset's theta2B errors, which the sweep leaves as they are) set the serial method's "
+             "spread, not the encoder's resolution or noise.") + "\n")
+        w("![serial std vs theta2B counts](sweep_theta2B_plots/methods.serial.phi_error_std_rad__vs__sensors.joints.theta2B.counts_per_rev.png)\n")
+    teleop_path = os.path.join(report, "sweep_teleop.json")
+    if os.path.exists(teleop_path):
+        m = load(teleop_path)
+        seeds = m["points"][0]["runs"]
+        w(f"### The tele-operation chain against its control rate (`sweeps/teleop_control_rate.yaml`)\n")
+        w(f"`teleop_default` (the kinematic chain: master sensors, serial FKM, mapping, slave IKM) at five control "
+          f"rates, {seeds} hands (seeds) a point; the instrument's orientation tracking error against the master's "
+          f"command, and the tip's position error.\n")
+        rot = {r[0]: r[1] for r in sweep_rows(m, "teleop.tracking_rms_deg", 1.0)}
+        tip = {r[0]: r[1] for r in sweep_rows(m, "teleop.tip_tracking_rms_m", 1e3, 2)}
+        w("| control rate (Hz) | orientation tracking RMS (deg) | tip tracking RMS (mm) |")
+        w("| --- | --- | --- |")
+        for rate in sorted(rot, key=float):
+            w(f"| {rate} | {rot[rate]} | {tip.get(rate, '')} |")
+        w("\n![tracking vs control rate](sweep_teleop_plots/teleop.tracking_rms_deg__vs__control_rate_hz.png)\n")
+    return "\n".join(lines) + "\n"
 
 
 def dexterity_text(report):

@@ -47,6 +47,7 @@ spmtwin_add_test(sensor_model_test sensor_model_test.cc)
 spmtwin_add_test(hand_trajectory_test hand_trajectory_test.cc)
 spmtwin_add_test(as_built_test as_built_test.cc LIBS spmtwin::sim spmtwin::io)
 spmtwin_add_test(paper_experiments_test paper_experiments_test.cc LIBS spmtwin::studies)
+spmtwin_add_test(sweep_test sweep_test.cc LIBS spmtwin::studies nlohmann_json::nlohmann_json)
 
 # The accuracy regression (issue 5): figures of a seeded noisy scenario against the
 # checked-in thresholds; fails when any method gets less accurate.
@@ -60,6 +61,14 @@ add_test(NAME accuracy_regression
 add_test(NAME paper_table2_reproduction
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper_device_check.py $<TARGET_FILE:spmtwin>)
 set_tests_properties(paper_table2_reproduction PROPERTIES TIMEOUT 600)
+
+# Sweeps beyond one machine (issue 14): the Slurm scripts on a one-node cluster brought up
+# for the test, and the README's GNU parallel commands; each merged result must equal the
+# unsharded one, bit for bit.
+add_test(NAME slurm_one_node COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_one_node.sh $<TARGET_FILE:spmtwin>)
+set_tests_properties(slurm_one_node PROPERTIES TIMEOUT 420 RUN_SERIAL TRUE)
+add_test(NAME gnu_parallel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gnu_parallel.sh $<TARGET_FILE:spmtwin>)
+set_tests_properties(gnu_parallel PROPERTIES TIMEOUT 300)
 
 # Controller plugins. The example (examples/joint_damping) is built as a project of its own,
 # against the headers only, as a user would build theirs; the faulty ones come from one file.

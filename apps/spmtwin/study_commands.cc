@@ -7,6 +7,7 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -16,6 +17,8 @@
 #include "io/input_error.h"
 #include "io/montecarlo_csv.h"
 #include "io/output_folder.h"
+#include "io/sweep_csv.h"
+#include "io/sweep_file.h"
 #include "io/thresholds_file.h"
 #include "io/yaml_fields.h"
 #include "sim/runner/scenario_runner.h"
@@ -23,12 +26,25 @@
 #include "src/fkm/fkm_solver.h"
 #include "src/master/dexterity_map.h"
 #include "studies/monte_carlo.h"
+#include "studies/sweep.h"
 
 namespace spmtwin::app {
 namespace {
 
 namespace fs = std::filesystem;
 constexpr double kDeg = kin::kDegToRad;
+
+// "i/K" with 0 <= i < K.
+std::pair<int, int> ParseShard(const std::string& text) {
+  int shard = 0, shards = 0;
+  char slash = 0;
+  std::istringstream in(text);
+  if (!(in >> shard >> slash >> shards) || slash != '/' || !(in >> std::ws).eof() || shards < 1 ||
+      shard < 0 || shard >= shards) {
+    throw io::InputError(fmt::format("--shard: expected i/K with 0 <= i < K, got '{}'", text));
+  }
+  return {shard, shards};
+}
 
 struct MonteCarloOptions {
   bool resume = false, overwrite = false;
@@ -44,12 +60,7 @@ int RunMonteCarloCommand(const MonteCarloOptions& o) {
   plan.jobs = o.jobs;
   plan.resume = o.resume;
   plan.overwrite = o.overwrite;
-  char slash = 0;
-  std::istringstream shard(o.shard);
-  if (!(shard >> plan.shard >> slash >> plan.shards) || slash != '/' || !(shard >> std::ws).eof() ||
-      plan.shards < 1 || plan.shard < 0 || plan.shard >= plan.shards) {
-    throw io::InputError(fmt::format("--shard: expected i/K with 0 <= i < K, got '{}'", o.shard));
-  }
+  std::tie(plan.shard, plan.shards) = ParseShard(o.shard);
   const io::Scenario scenario = sim::LoadScenario(o.scenario);
   const std::string out = o.out.empty() ? scenario.output_dir + "_montecarlo" : o.out;
   const auto rows = studies::RunMonteCarlo(scenario, plan, out, stderr);
@@ -58,12 +69,72 @@ int RunMonteCarloCommand(const MonteCarloOptions& o) {
   return 0;
 }
 
+struct SweepOptions {
+  bool resume = false, overwrite = false, allow_large = false, check = false, keep_runs = false;
+  std::string sweep, shard = "0/1", out;
+  int jobs = 1;
+};
+
+int RunSweepCommand(const SweepOptions& o) {
+  studies::SweepPlan plan;
+  plan.jobs = o.jobs;
+  plan.resume = o.resume;
+  plan.overwrite = o.overwrite;
+  plan.keep_runs = o.keep_runs;
+  std::tie(plan.shard, plan.shards) = ParseShard(o.shard);
+  const io::SweepSpec sweep = io::LoadSweepFile(o.sweep, o.allow_large);
+  if (o.check) {
+    studies::CheckSweep(sweep);
+    fmt::print(
+        stderr,
+        "spmtwin sweep: '{}' checked: {} points x {} seeds = {} runs, every point's scenario read, "
+        "the twin of one point per value of each key built\n",
+        sweep.name, sweep.points.size(), sweep.seeds, sweep.runs());
+    return 0;
+  }
+  const std::string out = o.out.empty() ? "out/sweep_" + sweep.name : o.out;
+  fmt::print(
+      stderr,
+      "spmtwin sweep: '{}': {} points x {} seeds = {} runs, shard {}/{} ({} runs), {} jobs\n",
+      sweep.name, sweep.points.size(), sweep.seeds, sweep.runs(), plan.shard, plan.shards,
+      (sweep.runs() - plan.shard + plan.shards - 1) / plan.shards, plan.jobs);
+  const studies::SweepCost cost = studies::RunSweep(sweep, plan, out, stderr);
+  const double cores = static_cast<double>(std::max(1, plan.jobs));
+  fmt::print(stderr,
+             "spmtwin sweep: {} runs in {:.2f} s wall; their CPU time {:.2f} s, / {} jobs = {:.2f} "
+             "s; wall / that "
+             "= {:.2f}; overhead {:.1f} ms per run. Rows in {}/sweep_{}_of_{}.csv\n",
+             cost.runs, cost.wall_s, cost.cpu_s, plan.jobs, cost.cpu_s / cores,
+             cost.cpu_s > 0 ? cost.wall_s / (cost.cpu_s / cores) : 0.0,
+             cost.runs > 0
+                 ? 1e3 * (cost.wall_s * cores - cost.cpu_s) / static_cast<double>(cost.runs)
+                 : 0.0,
+             out, plan.shard, plan.shards);
+  return 0;
+}
+
 struct MergeOptions {
   std::vector<std::string> files;
-  std::string out;
+  std::string out, csv;
 };
 
 int RunMerge(const MergeOptions& o) {
+  if (!o.files.empty() && io::IsSweepShardFile(o.files.front())) {
+    const io::SweepTable table = io::ReadSweepRows(o.files);
+    const studies::MergedSweep merged = studies::MergeSweep(table);
+    io::WriteWholeFile(o.out, merged.json);
+    std::string csv = o.csv;
+    if (csv.empty() && !o.out.empty() && o.out != "-")
+      csv = fs::path(o.out).replace_extension(".csv").string();
+    if (!csv.empty()) io::WriteWholeFile(csv, merged.csv);
+    fmt::print(stderr, "spmtwin merge: sweep '{}', {} runs{}{}\n", table.campaign.name,
+               table.campaign.runs, o.out.empty() ? "" : " -> " + o.out,
+               csv.empty() ? "" : " and " + csv);
+    return 0;
+  }
+  if (!o.csv.empty())
+    throw io::InputError(
+        "--csv: the per-point table of a sweep's shards; these are Monte Carlo shards");
   const io::MonteCarloTable table = io::ReadMonteCarloRows(o.files);
   io::WriteWholeFile(o.out, studies::MergeMonteCarlo(table));
   fmt::print(stderr, "spmtwin merge: {} seeds of scenario '{}' x {} methods{}\n",
@@ -194,12 +265,46 @@ void AddStudyCommands(CLI::App& app, int& exit_code) {
   montecarlo->callback(
       [mc, &exit_code] { exit_code = Guarded([&] { return RunMonteCarloCommand(*mc); }); });
 
+  auto sw = std::make_shared<SweepOptions>();
+  CLI::App* sweep = app.add_subcommand(
+      "sweep",
+      "Runs a scenario at every point of a sweep file (a grid or random draws of scenario keys),\n"
+      "each point over its seeds, in parallel; writes sweep_<i>_of_<K>.csv, each run's figures as\n"
+      "it finishes. Every point is checked before the first run. Spread it over machines with\n"
+      "--shard i/K (scripts/slurm/, GNU parallel) and combine the files with `spmtwin merge`.");
+  sweep->add_option("sweep", sw->sweep, "Sweep file (e.g. sweeps/theta2B_encoder.yaml)")
+      ->required();
+  sweep->add_option("--jobs", sw->jobs, "Parallel runs on this machine")
+      ->default_str("1")
+      ->check(CLI::Range(1, 256));
+  sweep
+      ->add_option("--shard", sw->shard,
+                   "This machine's share i/K (0 <= i < K): runs whose index mod K is i")
+      ->default_str("0/1");
+  sweep->add_option("--out", sw->out, "Output folder (default: out/sweep_<name>)");
+  sweep->add_flag("--resume", sw->resume,
+                  "Go on with an interrupted shard: runs already in its file are not redone");
+  sweep->add_flag("--overwrite", sw->overwrite, "Replace a previous sweep's files in the folder");
+  sweep->add_flag("--check", sw->check, "Check the sweep (every point) and run nothing");
+  sweep->add_flag("--keep-runs", sw->keep_runs,
+                  "Also write each run's summary.json into run_<id>/");
+  sweep->add_flag(
+      "--allow-large", sw->allow_large,
+      fmt::format("Run a sweep of more than {} runs", io::kMaxSweepRunsWithoutAllowLarge));
+  sweep->callback([sw, &exit_code] { exit_code = Guarded([&] { return RunSweepCommand(*sw); }); });
+
   auto merge_options = std::make_shared<MergeOptions>();
   CLI::App* merge = app.add_subcommand(
       "merge",
-      "Combines Monte Carlo shard files into per-method figures with 95 % intervals (JSON).");
-  merge->add_option("files", merge_options->files, "montecarlo_*_of_*.csv files")->required();
+      "Combines shard files: Monte Carlo shards into per-method figures with 95 % intervals "
+      "(JSON);\n"
+      "sweep shards into one row per point, every figure's mean and 95 % interval (JSON and CSV).");
+  merge
+      ->add_option("files", merge_options->files, "montecarlo_*_of_*.csv or sweep_*_of_*.csv files")
+      ->required();
   merge->add_option("--out", merge_options->out, "Output JSON (default: standard output)");
+  merge->add_option("--csv", merge_options->csv,
+                    "Sweeps: the per-point CSV (default: --out with .csv)");
   merge->callback([merge_options, &exit_code] {
     exit_code = Guarded([&] { return RunMerge(*merge_options); });
   });

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -167,15 +168,16 @@ RunSummary RunScenario(const io::Scenario& scenario, const std::string& output_d
                        std::FILE* progress, const RunOptions& options) {
   const auto start = Clock::now();
   const fs::path dir(output_dir.empty() ? scenario.output_dir : output_dir);
-  const io::OutputFolder folder(dir, io::IsRunOutput, options.overwrite);
+  std::optional<io::OutputFolder> folder;
+  if (options.write_files) folder.emplace(dir, io::IsRunOutput, options.overwrite);
   RunSummary summary;
   ControllerRegistry registry;
   std::unique_ptr<Twin> twin;
-  Snapshotter snapshots(scenario.snapshots, dir, options.snapshots);
+  Snapshotter snapshots(scenario.snapshots, dir, options.snapshots && options.write_files);
   std::unique_ptr<io::OutputFile> log_file;
   try {
     twin = std::make_unique<Twin>(scenario, registry);
-    if (options.write_log) {
+    if (options.write_log && options.write_files) {
       log_file = std::make_unique<io::OutputFile>((dir / "log.csv").string(),
                                                   io::OutputFile::Mode::kStream);
     }
@@ -199,6 +201,7 @@ RunSummary RunScenario(const io::Scenario& scenario, const std::string& output_d
   }
   summary.wall_s = Seconds(Clock::now() - start);
   summary.json = SummaryDocument(scenario, summary, twin.get(), snapshots);
+  if (!options.write_files) return summary;
   try {
     io::WriteWholeFile((dir / "summary.json").string(), summary.json.dump(2) + "\n");
     summary.summary_written = true;

@@ -63,14 +63,15 @@ struct RunSummary {
 struct RunOptions {
   bool write_log = true;
   bool snapshots = true;
-  bool overwrite = false;  // replace a previous run's outputs in the folder
+  bool overwrite = false;   // replace a previous run's outputs in the folder
+  bool write_files = true;  // false: no folder, no file at all (the summary in memory only)
 };
 
-// Runs the scenario into `output_dir` (created if needed; empty = the scenario's own),
-// claimed for the run first (io/output_folder.h): throws io::InputError, touching nothing,
-// when another live run holds it or when it holds a previous run's outputs and
-// options.overwrite is false. Then always writes summary.json (atomically), also when the
-// run fails or is interrupted; the log keeps every whole tick before. `progress` (may be
+// Runs the scenario into `output_dir` (created if needed; empty = the scenario's own;
+// ignored with options.write_files false), claimed for the run first (io/output_folder.h): throws
+// io::InputError, touching nothing, when another live run holds it or when it holds a previous
+// run's outputs and options.overwrite is false. Then always writes summary.json (atomically), also
+// when the run fails or is interrupted; the log keeps every whole tick before. `progress` (may be
 // null) gets a progress line every second of wall time for runs longer than two seconds.
 RunSummary RunScenario(const io::Scenario& scenario, const std::string& output_dir,
                        std::FILE* progress, const RunOptions& options = {});

@@ -1,0 +1,302 @@
+#include "io/sweep_file.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "io/input_error.h"
+#include "io/yaml_fields.h"
+
+namespace spmtwin::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// One step of a key's path: a mapping key, with a list index when written `name[i]`.
+struct PathStep {
+  std::string name;
+  int index = -1;
+};
+
+// "a.b[2].c" -> a, b[2], c; empty when the path is not of that form.
+std::vector<PathStep> ParsePath(const std::string& path) {
+  std::vector<PathStep> steps;
+  std::stringstream in(path);
+  for (std::string part; std::getline(in, part, '.');) {
+    PathStep step;
+    const std::size_t bracket = part.find('[');
+    step.name = part.substr(0, bracket);
+    if (bracket != std::string::npos) {
+      if (part.back() != ']' || bracket + 2 > part.size() - 1) return {};
+      const std::string digits = part.substr(bracket + 1, part.size() - bracket - 2);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
+          digits.size() > 6)
+        return {};
+      step.index = std::stoi(digits);
+    }
+    if (step.name.empty()) return {};
+    steps.push_back(step);
+  }
+  if (!path.empty() && path.back() == '.') return {};
+  return steps;
+}
+
+// Sets `path` of `document` to `value`, creating the mappings on the way that the document
+// does not have yet (the strict scenario reader then says whether the key is one it knows).
+// Returns "" or what stood in the way.
+std::string SetPath(YAML::Node document, const std::string& path, const YAML::Node& value) {
+  const std::vector<PathStep> steps = ParsePath(path);
+  if (steps.empty()) return "not a key path (names joined by '.', a list element as name[i])";
+  YAML::Node node;
+  node.reset(document);
+  std::string walked;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const PathStep& step = steps[i];
+    const bool last = i + 1 == steps.size();
+    if (!node.IsMap() && !node.IsNull()) return fmt::format("{} is a value, not a mapping", walked);
+    walked += (walked.empty() ? "" : ".") + step.name;
+    if (step.index < 0) {
+      if (last) {
+        node[step.name] = YAML::Clone(value);
+        return "";
+      }
+      if (!node[step.name]) node[step.name] = YAML::Node(YAML::NodeType::Map);
+      YAML::Node child = node[step.name];
+      node.reset(child);
+      continue;
+    }
+    YAML::Node list = node[step.name];
+    if (!list || !list.IsSequence()) return fmt::format("{} is not a list in the scenario", walked);
+    if (step.index >= static_cast<int>(list.size()))
+      return fmt::format("{} has {} entries: no [{}]", walked, list.size(), step.index);
+    walked += fmt::format("[{}]", step.index);
+    if (last) {
+      list[static_cast<std::size_t>(step.index)] = YAML::Clone(value);
+      return "";
+    }
+    YAML::Node child = list[static_cast<std::size_t>(step.index)];
+    node.reset(child);
+  }
+  return "";
+}
+
+std::string Text(const YAML::Node& value) {
+  YAML::Emitter out;
+  out << YAML::Flow << value;
+  return out.c_str();
+}
+
+// FNV-1a, 64 bits, as 16 hex digits.
+std::string Digest(const std::string& text) {
+  std::uint64_t hash = 1469598103934665603ULL;
+  for (unsigned char c : text) {
+    hash ^= c;
+    hash *= 1099511628211ULL;
+  }
+  return fmt::format("{:016x}", hash);
+}
+
+std::string ReadWhole(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void LoadGrid(YamlMap& grid, SweepSpec& sweep) {
+  std::vector<std::vector<YAML::Node>> lists;
+  for (const auto& entry : grid.node()) {
+    const std::string key = entry.first.as<std::string>();
+    const YAML::Node values = grid.Raw(key);
+    if (!values.IsSequence() || values.size() == 0)
+      grid.Fail(key, "expected a list of the values to sweep, e.g. [1024, 4096, 16384]");
+    sweep.keys.push_back(key);
+    lists.emplace_back(values.begin(), values.end());
+  }
+  if (sweep.keys.empty()) grid.Fail("", "an empty grid: name at least one key and its values");
+  // Every combination, the last key varying fastest.
+  long total = 1;
+  for (const auto& list : lists) {
+    total *= static_cast<long>(list.size());
+    if (total > 100000000L) grid.Fail("", "more than 1e8 points");
+  }
+  std::vector<std::size_t> at(lists.size(), 0);
+  for (long p = 0; p < total; ++p) {
+    SweepPoint point;
+    for (std::size_t k = 0; k < lists.size(); ++k) point.values.push_back(lists[k][at[k]]);
+    sweep.points.push_back(point);
+    for (std::size_t k = lists.size(); k-- > 0;) {
+      if (++at[k] < lists[k].size()) break;
+      at[k] = 0;
+    }
+  }
+}
+
+void LoadRandom(YamlMap& random, SweepSpec& sweep) {
+  const int count = random.Integer("points");
+  if (count < 1 || count > 1000000) random.Fail("points", "must be in [1, 1e6]");
+  const int seed = random.Integer("seed", 1);
+  if (seed < 0) random.Fail("seed", "must be a non-negative integer");
+  YamlMap keys = random.Map("keys");
+  struct Draw {
+    enum Kind { kUniform, kLogUniform, kInteger } kind;
+    double lo, hi;
+  };
+  std::vector<Draw> draws;
+  for (const auto& entry : keys.node()) {
+    const std::string key = entry.first.as<std::string>();
+    YamlMap spec = keys.Map(key);
+    Draw draw{Draw::kUniform, 0.0, 0.0};
+    int given = 0;
+    for (const auto& [name, kind] :
+         {std::pair{"uniform", Draw::kUniform}, std::pair{"log_uniform", Draw::kLogUniform},
+          std::pair{"integer", Draw::kInteger}}) {
+      if (!spec.Has(name)) {
+        spec.Allow(name);
+        continue;
+      }
+      ++given;
+      const std::vector<double> bounds = spec.Numbers(name, 2);
+      if (bounds.size() != 2 || !(bounds[0] < bounds[1]))
+        spec.Fail(name, "expected [lower, upper] with lower < upper");
+      if (kind == Draw::kLogUniform && !(bounds[0] > 0.0))
+        spec.Fail(name, "log_uniform needs bounds above 0");
+      draw = {kind, bounds[0], bounds[1]};
+    }
+    spec.Finish();
+    if (given != 1)
+      spec.Fail("",
+                "give exactly one of uniform: [lo, hi], log_uniform: [lo, hi], integer: [lo, hi]");
+    sweep.keys.push_back(key);
+    draws.push_back(draw);
+  }
+  keys.Finish(sweep.keys);
+  if (sweep.keys.empty()) keys.Fail("", "name at least one key and how to draw it");
+  random.Finish();
+  std::mt19937_64 rng(0x853c49e6748fea9bULL ^ static_cast<std::uint64_t>(seed));
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int p = 0; p < count; ++p) {
+    SweepPoint point;
+    for (const Draw& d : draws) {
+      const double u = unit(rng);
+      double value = d.lo + u * (d.hi - d.lo);
+      if (d.kind == Draw::kLogUniform)
+        value = std::exp(std::log(d.lo) + u * (std::log(d.hi) - std::log(d.lo)));
+      if (d.kind == Draw::kInteger) value = std::floor(d.lo + u * (d.hi - d.lo + 1.0));
+      point.values.push_back(YAML::Node(d.kind == Draw::kInteger ? fmt::format("{:.0f}", value)
+                                                                 : fmt::format("{:.10g}", value)));
+    }
+    sweep.points.push_back(point);
+  }
+}
+
+}  // namespace
+
+SweepSpec LoadSweepFile(const std::string& path, bool allow_large) {
+  YamlMap file(LoadYamlFile(path), path, "");
+  SweepSpec sweep;
+  sweep.source = path;
+  sweep.name = file.String("name", fs::path(path).stem().string());
+  const std::string scenario = file.String("scenario");
+  sweep.scenario_path = (fs::path(path).parent_path() / scenario).lexically_normal().string();
+  std::error_code error;
+  if (!fs::is_regular_file(sweep.scenario_path, error))
+    file.Fail("scenario", fmt::format("no such file: {}", sweep.scenario_path));
+  if (file.Has("seeds") && file.Raw("seeds").IsMap()) {
+    YamlMap seeds = file.Map("seeds");
+    const int first = seeds.Integer("first", 1);
+    if (first < 0) seeds.Fail("first", "must be a non-negative integer");
+    sweep.first_seed = static_cast<std::uint32_t>(first);
+    sweep.seeds = seeds.Integer("count");
+    if (sweep.seeds < 1 || sweep.seeds > 100000) seeds.Fail("count", "must be in [1, 100000]");
+    seeds.Finish();
+  } else {
+    sweep.seeds = file.Integer("seeds", 1);
+    if (sweep.seeds < 1 || sweep.seeds > 100000)
+      file.Fail("seeds", "must be in [1, 100000] (or {first, count})");
+  }
+  if (file.Has("grid") == file.Has("random"))
+    file.Fail("", "give a `grid` or a `random` section (one of them)");
+  const std::string section = file.Has("grid") ? "grid" : "random";
+  if (file.Has("grid")) {
+    YamlMap grid = file.Map("grid");
+    LoadGrid(grid, sweep);
+    grid.Finish(sweep.keys);
+  } else {
+    YamlMap random = file.Map("random");
+    LoadRandom(random, sweep);
+  }
+  file.Finish();
+  if (sweep.runs() > kMaxSweepRunsWithoutAllowLarge && !allow_large) {
+    file.Fail(section,
+              fmt::format(
+                  "{} runs ({} points x {} seeds): more than {}; pass --allow-large to run them",
+                  sweep.runs(), sweep.points.size(), sweep.seeds, kMaxSweepRunsWithoutAllowLarge));
+  }
+  for (SweepPoint& point : sweep.points) {
+    for (const YAML::Node& v : point.values) point.text.push_back(Text(v));
+  }
+  // Every point's scenario, read by the strict reader before anything runs.
+  const YAML::Node document = LoadYamlFile(sweep.scenario_path);
+  YamlMap keys_map = file.Map(section);
+  for (std::size_t p = 0; p < sweep.points.size(); ++p) {
+    YAML::Node point_document = YAML::Clone(document);
+    for (std::size_t k = 0; k < sweep.keys.size(); ++k) {
+      const std::string problem = SetPath(point_document, sweep.keys[k], sweep.points[p].values[k]);
+      if (!problem.empty()) {
+        if (section == "grid") keys_map.Fail(sweep.keys[k], problem);
+        keys_map.Map("keys").Fail(sweep.keys[k], problem);
+      }
+    }
+    try {
+      LoadScenarioYaml(point_document, sweep.scenario_path);
+    } catch (const InputError& scenario_error) {
+      std::string values;
+      for (std::size_t k = 0; k < sweep.keys.size(); ++k)
+        values +=
+            fmt::format("{}{} = {}", k == 0 ? "" : ", ", sweep.keys[k], sweep.points[p].text[k]);
+      const std::string what = fmt::format("point {} ({}): the scenario refuses it: {}", p, values,
+                                           scenario_error.what());
+      for (const std::string& key : sweep.keys) {
+        if (std::string(scenario_error.what()).find(key) != std::string::npos) {
+          if (section == "grid") keys_map.Fail(key, what);
+          keys_map.Map("keys").Fail(key, what);
+        }
+      }
+      keys_map.Fail("", what);
+    }
+  }
+  std::string identity = ReadWhole(sweep.scenario_path);
+  identity += fmt::format("\nseeds {} {}\n", sweep.first_seed, sweep.seeds);
+  for (const std::string& key : sweep.keys) identity += key + "\n";
+  for (const SweepPoint& point : sweep.points) {
+    for (const std::string& t : point.text) identity += t + "\t";
+    identity += "\n";
+  }
+  sweep.id = Digest(identity);
+  return sweep;
+}
+
+Scenario PointScenario(const SweepSpec& sweep, std::size_t p) {
+  YAML::Node document = YAML::Clone(LoadYamlFile(sweep.scenario_path));
+  for (std::size_t k = 0; k < sweep.keys.size(); ++k)
+    SetPath(document, sweep.keys[k], sweep.points[p].values[k]);
+  return LoadScenarioYaml(document, sweep.scenario_path);
+}
+
+std::vector<SweepRun> SweepRuns(const SweepSpec& sweep) {
+  std::vector<SweepRun> runs;
+  for (std::size_t p = 0; p < sweep.points.size(); ++p) {
+    for (int s = 0; s < sweep.seeds; ++s) {
+      const std::uint32_t seed = sweep.first_seed + static_cast<std::uint32_t>(s);
+      runs.push_back({p, seed, fmt::format("p{:04d}_s{}", p, seed)});
+    }
+  }
+  return runs;
+}
+
+}  // namespace spmtwin::io
