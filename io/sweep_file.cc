@@ -219,6 +219,19 @@ SweepSpec LoadSweepFile(const std::string& path, bool allow_large) {
     if (sweep.seeds < 1 || sweep.seeds > 100000)
       file.Fail("seeds", "must be in [1, 100000] (or {first, count})");
   }
+  if (file.Has("set")) {
+    YamlMap set = file.Map("set");
+    for (const auto& entry : set.node()) {
+      const std::string key = entry.first.as<std::string>();
+      if (!entry.second.IsDefined() || entry.second.IsNull())
+        set.Fail(key, "expected the value every point gets (a number, a word or a list)");
+      sweep.fixed.emplace_back(key, entry.second);
+    }
+    if (sweep.fixed.empty()) set.Fail("", "an empty `set`: name a key and its value, or leave it out");
+    std::vector<std::string> fixed_keys;
+    for (const auto& fixed : sweep.fixed) fixed_keys.push_back(fixed.first);
+    set.Finish(fixed_keys);
+  }
   if (file.Has("grid") == file.Has("random"))
     file.Fail("", "give a `grid` or a `random` section (one of them)");
   const std::string section = file.Has("grid") ? "grid" : "random";
@@ -243,8 +256,13 @@ SweepSpec LoadSweepFile(const std::string& path, bool allow_large) {
   // Every point's scenario, read by the strict reader before anything runs.
   const YAML::Node document = LoadYamlFile(sweep.scenario_path);
   YamlMap keys_map = file.Map(section);
+  YAML::Node fixed_document = YAML::Clone(document);
+  for (const auto& [key, value] : sweep.fixed) {
+    const std::string problem = SetPath(fixed_document, key, value);
+    if (!problem.empty()) file.Map("set").Fail(key, problem);
+  }
   for (std::size_t p = 0; p < sweep.points.size(); ++p) {
-    YAML::Node point_document = YAML::Clone(document);
+    YAML::Node point_document = YAML::Clone(fixed_document);
     for (std::size_t k = 0; k < sweep.keys.size(); ++k) {
       const std::string problem = SetPath(point_document, sweep.keys[k], sweep.points[p].values[k]);
       if (!problem.empty()) {
@@ -267,11 +285,16 @@ SweepSpec LoadSweepFile(const std::string& path, bool allow_large) {
           keys_map.Map("keys").Fail(key, what);
         }
       }
+      for (const auto& fixed : sweep.fixed) {
+        if (std::string(scenario_error.what()).find(fixed.first) != std::string::npos)
+          file.Map("set").Fail(fixed.first, what);
+      }
       keys_map.Fail("", what);
     }
   }
   std::string identity = ReadWhole(sweep.scenario_path);
   identity += fmt::format("\nseeds {} {}\n", sweep.first_seed, sweep.seeds);
+  for (const auto& [key, value] : sweep.fixed) identity += "set " + key + " " + Text(value) + "\n";
   for (const std::string& key : sweep.keys) identity += key + "\n";
   for (const SweepPoint& point : sweep.points) {
     for (const std::string& t : point.text) identity += t + "\t";
@@ -283,6 +306,7 @@ SweepSpec LoadSweepFile(const std::string& path, bool allow_large) {
 
 Scenario PointScenario(const SweepSpec& sweep, std::size_t p) {
   YAML::Node document = YAML::Clone(LoadYamlFile(sweep.scenario_path));
+  for (const auto& [key, value] : sweep.fixed) SetPath(document, key, value);
   for (std::size_t k = 0; k < sweep.keys.size(); ++k)
     SetPath(document, sweep.keys[k], sweep.points[p].values[k]);
   return LoadScenarioYaml(document, sweep.scenario_path);

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -30,6 +31,10 @@ struct SweepSpec {
   std::string scenario_path;  // relative to the sweep file
   std::vector<std::string> keys;
   std::vector<SweepPoint> points;
+  // `set`: keys given one value (a scalar or a list) for every point (e.g. duration_s),
+  // applied before the
+  // swept keys; not columns of the result.
+  std::vector<std::pair<std::string, YAML::Node>> fixed;
   std::uint32_t first_seed = 1;
   int seeds = 1;  // per point
   // A digest of everything that decides the runs (the scenario file's bytes, the keys, the

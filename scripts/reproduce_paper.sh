@@ -35,18 +35,18 @@ echo "reproduce: Monte Carlo studies over $seeds seeds (Table 2 at three cuts, s
 $python scripts/paper_device_studies.py "$report" --seeds "$seeds"
 
 echo "reproduce: sweeps (the theta2B encoder; the tele-operation chain's control rate)" >&2
-$spmtwin sweep sweeps/theta2B_encoder.yaml --jobs "$(nproc)" --out "$report/sweep_theta2B" 2>/dev/null
+$spmtwin sweep sweeps/theta2B_encoder.yaml --jobs "$(nproc)" --out "$report/sweep_theta2B" 2> "$report/sweep_theta2B.log"
 $spmtwin merge "$report"/sweep_theta2B/sweep_*_of_1.csv --out "$report/sweep_theta2B.json" 2>/dev/null
 $python scripts/plot_sweep.py "$report/sweep_theta2B.json" "$report/sweep_theta2B_plots" \
   --figures methods.serial.phi_error_std_rad methods.serial.phi_error_mean_abs_rad \
   --mark sensors.joints.theta2B.counts_per_rev=4096 sensors.joints.theta2B.noise_deg=0.03 --scale x=57.29578 --label deg > /dev/null
-$spmtwin sweep sweeps/teleop_control_rate.yaml --jobs "$(nproc)" --out "$report/sweep_teleop" 2>/dev/null
+$spmtwin sweep sweeps/teleop_control_rate.yaml --jobs "$(nproc)" --out "$report/sweep_teleop" 2> "$report/sweep_teleop.log"
 $spmtwin merge "$report"/sweep_teleop/sweep_*_of_1.csv --out "$report/sweep_teleop.json" 2>/dev/null
 $python scripts/plot_sweep.py "$report/sweep_teleop.json" "$report/sweep_teleop_plots" \
   --figures teleop.tracking_rms_deg teleop.tip_tracking_rms_m > /dev/null
 
 echo "reproduce: Figure 7 (dexterity)" >&2
-$spmtwin dexterity --out "$report/dexterity" 2>/dev/null
+$spmtwin dexterity --out "$report/dexterity" 2> "$report/dexterity.log"
 $python scripts/plot_dexterity.py "$report/figure7_dexterity.png" "$report"/dexterity/dexterity_phi-50.csv \
   "$report"/dexterity/dexterity_phi+0.csv "$report"/dexterity/dexterity_phi+50.csv
 

@@ -69,6 +69,20 @@ TEST_F(Sweep, AGridIsEveryCombinationWithStableIds) {
   EXPECT_EQ(s.controllers[0].params["phi_min_theta_deg"].as<double>(), 0.0);
 }
 
+TEST_F(Sweep, SetGivesEveryPointOneValueAndChangesTheSweepId) {
+  const fs::path dir = testing::FreshTestDir();
+  const std::string grid = "grid:\n  sensors.passive.noise_deg: [0.01, 0.1]\n";
+  const io::SweepSpec plain = io::LoadSweepFile(WriteSweep(dir, grid), false);
+  const io::SweepSpec with_set =
+      io::LoadSweepFile(WriteSweep(dir, "set: {duration_s: 0.2}\n" + grid), false);
+  EXPECT_EQ(with_set.keys, plain.keys);  // not a swept key
+  EXPECT_NE(with_set.id, plain.id);
+  for (std::size_t p = 0; p < with_set.points.size(); ++p) {
+    EXPECT_EQ(io::PointScenario(with_set, p).duration_s, 0.2);
+    EXPECT_NE(io::PointScenario(plain, p).duration_s, 0.2);
+  }
+}
+
 TEST_F(Sweep, RandomDrawsAreSeededAndWithinTheirBounds) {
   const fs::path dir = testing::FreshTestDir();
   const std::string path =
@@ -124,6 +138,12 @@ TEST_F(Sweep, BadSweepsAreRefusedBeforeAnyRunNamingTheKey) {
       {"random: {points: 3, keys: {sensors.passive.noise_deg: {normal: [0, 1]}}}\n",
        "normal: unknown key"},
       {"grid:\n  sensors.passive.noise_deg: [0.01]\ncolour: red\n", "colour: unknown key"},
+      {"set: {duration_s: -1}\ngrid:\n  sensors.passive.noise_deg: [0.01]\n", "set.duration_s: point 0"},
+      {"set: {duration_s: [1, 2]}\ngrid:\n  sensors.passive.noise_deg: [0.01]\n",
+       "set.duration_s: point 0"},
+      {"set: {duration_s: ~}\ngrid:\n  sensors.passive.noise_deg: [0.01]\n",
+       "set.duration_s: expected the value every point gets"},
+      {"set: {}\ngrid:\n  sensors.passive.noise_deg: [0.01]\n", "set: an empty `set`"},
   };
   for (const auto& c : cases) {
     const std::string error = ErrorOf(WriteSweep(dir, c.body));
