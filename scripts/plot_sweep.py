@@ -12,6 +12,7 @@ Usage: plot_sweep.py MERGED.json OUTDIR [--figures NAME ...] [--mark KEY=VALUE .
 Writes OUTDIR/<figure>__vs__<key>.png and prints the files it wrote.
 """
 import argparse
+import re
 import json
 import math
 import os
@@ -80,7 +81,9 @@ def main():
             if xs and min(xs) > 0 and max(xs) / min(xs) > 20:
                 ax.set_xscale("log")
             ax.set_xlabel(key)
-            ax.set_ylabel(figure + (f" ({args.label})" if args.label else ""))
+            # A scaled figure loses its unit suffix (phi_error_std_rad -> phi_error_std (deg)).
+            name = re.sub(r"_(rad|m|s)$", "", figure) if args.label else figure
+            ax.set_ylabel(name + (f" ({args.label})" if args.label else ""))
             ax.set_title(f"{merged['sweep']}: {figure}, mean over seeds with its 95 % interval", fontsize=9)
             if any(lines) or mark:
                 ax.legend(fontsize=7)
