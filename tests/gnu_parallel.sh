@@ -6,7 +6,7 @@
 set -euo pipefail
 spmtwin=$(realpath "${1:?usage: gnu_parallel.sh SPMTWIN}")
 src=$(cd "$(dirname "$0")/.." && pwd)
-fail() { echo "gnu_parallel: FAILED: $*" >&2; exit 1; }
+fail() { [[ -f "${work:-}/log.txt" ]] && tail -20 "$work/log.txt" >&2; echo "gnu_parallel: FAILED: $*" >&2; exit 1; }
 command -v parallel >/dev/null || fail "GNU parallel is not installed: run scripts/setup.sh"
 work=$(mktemp -d /tmp/spmtwin_parallel.XXXXXX)
 trap 'rm -rf "$work"' EXIT
