@@ -442,6 +442,11 @@ Scenario LoadScenarioYaml(const YAML::Node& document, const std::string& path) {
   YamlMap hand = file.Map("hand");
   s.hand_slider_m = LoadProfile(hand, "slider_m");
   s.hand_trigger_rad = LoadProfile(hand, "trigger_rad");
+  if (hand.Has("release_s")) {
+    s.hand_release_s = hand.Number("release_s");
+    if (!(s.hand_release_s >= 0.0 && s.hand_release_s <= s.duration_s))
+      hand.Fail("release_s", "the time the hand lets go must be within [0, duration_s]");
+  }
   s.hand = LoadHand(hand, s.duration_s, path, s.hand_description, s.random_hand);
   if (const auto problem = UnreachablePart(s.hand, s.geometry, s.duration_s))
     file.Fail("hand", *problem);
@@ -456,6 +461,17 @@ Scenario LoadScenarioYaml(const YAML::Node& document, const std::string& path) {
   }
   s.controllers = LoadControllers(file, path);
   s.log_solve_time = file.Boolean("log_solve_time", s.log_solve_time);
+  if (file.Has("tissue")) {
+    YamlMap tissue = file.Map("tissue");
+    s.tissue.enabled = true;
+    s.tissue.stiffness_N_per_m = tissue.Number("stiffness_N_per_m", s.tissue.stiffness_N_per_m);
+    if (!(s.tissue.stiffness_N_per_m > 0.0 && s.tissue.stiffness_N_per_m <= 1e6))
+      tissue.Fail("stiffness_N_per_m", "must be a positive number of N/m, at most 1e6");
+    s.tissue.damping_Ns_per_m = tissue.Number("damping_Ns_per_m", s.tissue.damping_Ns_per_m);
+    if (!(s.tissue.damping_Ns_per_m >= 0.0 && s.tissue.damping_Ns_per_m <= 1e4))
+      tissue.Fail("damping_Ns_per_m", "must be a non-negative number of N s/m, at most 1e4");
+    tissue.Finish();
+  }
   if (file.Has("snapshots")) {
     YamlMap shots = file.Map("snapshots");
     s.snapshots = LoadSnapshots(shots, s.duration_s);

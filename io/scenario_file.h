@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,14 @@ struct DeviceSpec {
   }
 };
 
+// The tissue's mechanics, set in the compiled model (models/teleop.xml has a tissue on a
+// spring and damper; mjcf::SlaveModelOptions for its defaults).
+struct TissueSpec {
+  bool enabled = false;  // false: the model's own values
+  double stiffness_N_per_m = 500.0;
+  double damping_Ns_per_m = 2.0;
+};
+
 struct Scenario {
   std::string source;   // the scenario file
   YAML::Node document;  // its YAML, to locate the errors found when the twin is built
@@ -82,7 +91,11 @@ struct Scenario {
   RandomHandSpec random_hand;
   kin::ScalarProfile hand_slider_m;     // the grip along Z_E (m): the insertion channel
   kin::ScalarProfile hand_trigger_rad;  // the trigger (rad): the grasp channel
-  bool sensors_enabled = false;         // false: exact sensors (the model angles)
+  // The hand lets go of the handle at this time (s) and stays off (the grip's weld turned
+  // off); infinity: it holds the handle to the end.
+  double hand_release_s = std::numeric_limits<double>::infinity();
+  TissueSpec tissue;
+  bool sensors_enabled = false;  // false: exact sensors (the model angles)
   kin::MasterSensorSpec sensors;
   kin::BenchCalibration calibration;
   // Without a `controllers` section: one fkm_monitor with its defaults.

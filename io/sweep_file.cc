@@ -227,7 +227,8 @@ SweepSpec LoadSweepFile(const std::string& path, bool allow_large) {
         set.Fail(key, "expected the value every point gets (a number, a word or a list)");
       sweep.fixed.emplace_back(key, entry.second);
     }
-    if (sweep.fixed.empty()) set.Fail("", "an empty `set`: name a key and its value, or leave it out");
+    if (sweep.fixed.empty())
+      set.Fail("", "an empty `set`: name a key and its value, or leave it out");
     std::vector<std::string> fixed_keys;
     for (const auto& fixed : sweep.fixed) fixed_keys.push_back(fixed.first);
     set.Finish(fixed_keys);

@@ -131,6 +131,7 @@
     <motor name="motor_theta1A" joint="theta1A" gear="1" ctrllimited="true" ctrlrange="-0.5 0.5"/>
     <motor name="motor_theta1B" joint="theta1B" gear="1" ctrllimited="true" ctrlrange="-0.5 0.5"/>
     <motor name="motor_theta1C" joint="theta1C" gear="1" ctrllimited="true" ctrlrange="-0.5 0.5"/>
+    <motor name="motor_handle_slider" joint="handle_slider" gear="1" ctrllimited="true" ctrlrange="-5 5"/>
     <position name="hand_finger" joint="handle_trigger" kp="0.05" ctrllimited="true" ctrlrange="0 0.6"/>
   </actuator>
   <sensor>

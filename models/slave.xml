@@ -36,7 +36,10 @@
     <geom name="slave_column" type="capsule" size="0.02" fromto="0 0.258564064606 0 0 0.258564064606 0.34" material="slave_joint"/>
     <geom type="cylinder" size="0.10 0.01" pos="0 0.258564064606 0.01" material="slave_joint"/>
     <geom type="capsule" size="0.018" fromto="0 0.258564064606 0.34 0 0.173205080757 0.42" material="slave_joint"/>
-    <geom name="tissue" type="box" size="0.09 0.09 0.03" pos="0 0 0.16" material="tissue" contype="0" conaffinity="1" solref="0.01 1" solimp="0.9 0.95 0.002" friction="0.8 0.005 0.0001"/>
+    <body name="tissue" pos="0 0 0.16">
+      <joint name="tissue_indentation" type="slide" axis="0 0 1" limited="true" range="-0.04 0.005" stiffness="500" springref="0.0001962" damping="2" armature="0"/>
+      <geom name="tissue" type="box" size="0.09 0.09 0.03" mass="0.01" material="tissue" contype="0" conaffinity="1" priority="1" solref="0.001 1" solimp="0.99 0.999 0.0005" friction="0.8 0.005 0.0001"/>
+    </body>
     <geom type="cylinder" size="0.012 0.003" pos="0 0 0.32" rgba="0.95 0.9 0.3 0.5" group="1"/>
     <body name="slave_link1" pos="0 0 0.32" quat="0.408248290464 0.707106781187 -0.5 0.288675134595">
       <joint name="slave_q1" type="hinge" axis="0 0 1" ref="1.23095941734" limited="true" range="-1.9 4.4" damping="0.05" armature="0.002"/>
@@ -52,15 +55,19 @@
           <site name="slave_rcm" pos="0 0 0" size="0.003"/>
           <body name="slave_instrument">
             <joint name="slave_insertion" type="slide" axis="0 0 1" ref="0" limited="true" range="0 0.2" damping="1" armature="0.05"/>
-            <geom type="capsule" size="0.0035" fromto="0 0 -0.004 0 0 -0.34" material="instrument" mass="0.04" contype="1" conaffinity="0"/>
+            <geom type="capsule" size="0.0035" fromto="0 0 -0.012 0 0 -0.34" material="instrument" mass="0.04" contype="1" conaffinity="0"/>
             <site name="slave_tool_tip" pos="0 0 0" size="0.003"/>
-            <body name="slave_jaw_left">
-              <joint name="slave_jaw_left" type="hinge" axis="1 0 0" limited="true" range="0 0.5" damping="0.001" armature="1e-06"/>
-              <geom type="capsule" size="0.0016" fromto="0 0 0 0 -0.002 0.014" material="jaw" mass="0.004" contype="1" conaffinity="0"/>
-            </body>
-            <body name="slave_jaw_right">
-              <joint name="slave_jaw_right" type="hinge" axis="1 0 0" limited="true" range="-0.5 0" damping="0.001" armature="1e-06"/>
-              <geom type="capsule" size="0.0016" fromto="0 0 0 0 0.002 0.014" material="jaw" mass="0.004" contype="1" conaffinity="0"/>
+            <body name="slave_wrist">
+              <site name="slave_ft_site" pos="0 0 -0.012" size="0.004" rgba="0.9 0.6 0.1 1"/>
+              <geom type="capsule" size="0.0035" fromto="0 0 -0.012 0 0 -0.004" material="instrument" mass="0.002" contype="1" conaffinity="0"/>
+              <body name="slave_jaw_left">
+                <joint name="slave_jaw_left" type="hinge" axis="1 0 0" limited="true" range="0 0.5" damping="0.001" armature="1e-06"/>
+                <geom type="capsule" size="0.0016" fromto="0 0 0 0 -0.002 0.014" material="jaw" mass="0.004" contype="1" conaffinity="0"/>
+              </body>
+              <body name="slave_jaw_right">
+                <joint name="slave_jaw_right" type="hinge" axis="1 0 0" limited="true" range="-0.5 0" damping="0.001" armature="1e-06"/>
+                <geom type="capsule" size="0.0016" fromto="0 0 0 0 0.002 0.014" material="jaw" mass="0.004" contype="1" conaffinity="0"/>
+              </body>
             </body>
           </body>
         </body>
@@ -90,5 +97,8 @@
     <jointpos name="jointpos_slave_jaw_right" joint="slave_jaw_right"/>
     <framequat name="slave_instrument_quat" objtype="xbody" objname="slave_holder"/>
     <framepos name="slave_tool_tip_pos" objtype="site" objname="slave_tool_tip"/>
+    <force name="slave_ft_force" site="slave_ft_site"/>
+    <torque name="slave_ft_torque" site="slave_ft_site"/>
+    <jointpos name="jointpos_tissue_indentation" joint="tissue_indentation"/>
   </sensor>
 </mujoco>

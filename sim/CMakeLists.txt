@@ -10,6 +10,8 @@ add_library(spmtwin_sim
   control_loop.cc
   master_binding.cc
   slave_binding.cc
+  slave_forces.cc
+  master_statics.cc
   sensor_stage.cc
 )
 add_library(spmtwin::sim ALIAS spmtwin_sim)

@@ -47,6 +47,7 @@ StepResult ControlLoop::Step() {
   const double next_tick_time = static_cast<double>(ticks_) * control_period_s_;
   if (time_s >= next_tick_time - 1e-6 * model_->opt.timestep) Tick(time_s);
   mj_step2(model_, data_);
+  if (after_step_) after_step_(data_);
   ++steps_;
   return Check(time_s);
 }

@@ -53,6 +53,11 @@ class ControlLoop {
   void BeforeStep(std::function<void(double time_s, mjData* data)> callback) {
     before_step_ = std::move(callback);
   }
+  // Called after every physics step (mj_step2), with the state integrated and the step's
+  // contacts, constraint forces and acceleration-stage sensors, e.g. to read force sensors.
+  void AfterStep(std::function<void(const mjData* data)> callback) {
+    after_step_ = std::move(callback);
+  }
   // Marks an actuator as the environment's (e.g. the hand's finger, set in BeforeStep):
   // ticks do not reset it, controllers leave it alone.
   void ReserveForEnvironment(int actuator) { environment_actuators_.push_back(actuator); }
@@ -83,6 +88,7 @@ class ControlLoop {
   std::vector<int> environment_actuators_;
   std::function<void(double, mjData*)> before_step_;
   std::function<void(const ControlTick&)> after_tick_;
+  std::function<void(const mjData*)> after_step_;
   std::int64_t steps_ = 0, ticks_ = 0;
   int warnings_seen_ = 0;
 };

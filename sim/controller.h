@@ -26,6 +26,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include "sim/slave_forces.h"
 #include "src/core/joint_angles.h"
 #include "src/master/master_geometry.h"
 
@@ -152,6 +153,9 @@ struct ControllerContext {
   std::string scenario_path;
   // The controller's `params` (an empty mapping when the scenario gives none).
   ControllerParams* params = nullptr;
+  // The forces on the slave's instrument (sim/slave_forces.h), as read after the last
+  // physics step; nullptr when the model has no slave.
+  const SlaveForceReadings* slave_forces = nullptr;
 };
 
 // The table entry of a controller: what a plugin exports, and how built-ins register.

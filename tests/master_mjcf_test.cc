@@ -235,10 +235,10 @@ TEST_F(CompiledMaster, AMisassembledLinkOpensItsLoopAtHome) {
 
 TEST_F(CompiledMaster, StructureOfTheModel) {
   // Free platform, 5 + 3 + 3 hinges, the handle's slider and trigger; 3 closure
-  // welds + the hand's grip; 3 motors + the hand's finger.
+  // welds + the hand's grip; 3 motors + the slider's force motor + the hand's finger.
   EXPECT_EQ(model_->nv, 6 + 11 + 2);
   EXPECT_EQ(model_->neq, 4);
-  EXPECT_EQ(model_->nu, 3 + 1);
+  EXPECT_EQ(model_->nu, 3 + 1 + 1);
   for (int i = 0; i < model_->neq; ++i) EXPECT_EQ(model_->eq_type[i], mjEQ_WELD);
   // Nothing collides: contacts are disabled and no geom could collide anyway.
   EXPECT_TRUE(model_->opt.disableflags & mjDSBL_CONTACT);

@@ -77,8 +77,9 @@ TEST_F(CompiledSlave, AxesMeetAtTheRcmAndTheInstrumentIsTheKinematicsOwn) {
 }
 
 TEST_F(CompiledSlave, ServosSensorsAndTissue) {
-  // Six joints, each with a position and a velocity actuator and a jointpos sensor.
-  EXPECT_EQ(model_->njnt, 6);
+  // Six joints, each with a position and a velocity actuator and a jointpos sensor; and
+  // the tissue's indentation slide.
+  EXPECT_EQ(model_->njnt, 6 + 1);
   EXPECT_EQ(model_->nu, 12);
   for (const char* joint : mjcf::names::kSlaveJoints) {
     RequireId(model_.get(), mjOBJ_SENSOR, std::string("jointpos_") + joint);
@@ -94,6 +95,15 @@ TEST_F(CompiledSlave, ServosSensorsAndTissue) {
     EXPECT_EQ(model_->geom_conaffinity[g], 0) << "geom " << g;  // nothing else is a contact target
   }
   EXPECT_FALSE(model_->opt.disableflags & mjDSBL_CONTACT);
+  // The tissue's spring and damper are the options', and under gravity alone its surface
+  // rests at tissue_depth_m below the RCM.
+  const mjcf::SlaveModelOptions options;
+  const int joint = RequireId(model_.get(), mjOBJ_JOINT, mjcf::names::kTissueJoint);
+  EXPECT_EQ(model_->jnt_stiffness[joint], options.tissue_stiffness_N_per_m);
+  EXPECT_EQ(model_->dof_damping[model_->jnt_dofadr[joint]], options.tissue_damping_Ns_per_m);
+  for (int step = 0; step < 4000; ++step) mj_step(model_.get(), data_.get());
+  const double top_z = data_->geom_xpos[3 * tissue + 2] + model_->geom_size[3 * tissue + 2];
+  EXPECT_NEAR(top_z, binding_.rcm().z() - options.tissue_depth_m, 1e-6);
 }
 
 TEST_F(CompiledSlave, ServosTrackACommand) {

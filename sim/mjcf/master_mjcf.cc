@@ -45,12 +45,13 @@ std::string Link(const Vector3d& from, const Vector3d& to, std::string_view colo
 
 // A hinge about `axis` through `pos` (body frame: the origin, unless the device as built has
 // the axis off the centre of rotation).
-std::string Hinge(std::string_view name, const Vector3d& axis, double ref, bool motor, const MasterModelOptions& o,
-                  const Vector3d& pos = Vector3d::Zero()) {
+std::string Hinge(std::string_view name, const Vector3d& axis, double ref, bool motor,
+                  const MasterModelOptions& o, const Vector3d& pos = Vector3d::Zero()) {
   const std::string at = pos.isZero(0.0) ? std::string() : fmt::format(R"( pos="{}")", Vec(pos));
-  return fmt::format(R"(<joint name="{}" type="hinge"{} axis="{}" ref="{}" damping="{}" armature="{}"/>)", name, at,
-                     Vec(axis), Num(ref), Num(o.joint_damping_Nms),
-                     Num(motor ? o.motor_armature_kgm2 : o.joint_armature_kgm2));
+  return fmt::format(
+      R"(<joint name="{}" type="hinge"{} axis="{}" ref="{}" damping="{}" armature="{}"/>)", name,
+      at, Vec(axis), Num(ref), Num(o.joint_damping_Nms),
+      Num(motor ? o.motor_armature_kgm2 : o.joint_armature_kgm2));
 }
 
 // Leg k (B or C): three bodies, each rotating about its own z axis through the CoR.
@@ -84,12 +85,14 @@ std::string RrrLeg(const kin::MasterGeometry& geometry, kin::Leg k, const kin::R
       Hinge("theta1" + id, Z, home.theta1, true, o, errors.axis_offset_m[0]),
       Link(r * Z, r * Z_next_alpha, colour, o.link_mass_kg),
       JointHousing(r * Z_next_alpha, Z_next_alpha, colour, o.bearing_mass_kg),
-      Quat(kin::Rx(alpha) * kin::Rz(home.theta2)), Hinge("theta2" + id, Z, home.theta2, false, o, errors.axis_offset_m[1]),
+      Quat(kin::Rx(alpha) * kin::Rz(home.theta2)),
+      Hinge("theta2" + id, Z, home.theta2, false, o, errors.axis_offset_m[1]),
       Link(r * Z, r3 * Z_next_beta, colour, o.link_mass_kg),
       // the outer half of joint 3's bearing; the inner half is on link 3
       JointHousing((r3 + 1.2 * kJointHalfLength) * Z_next_beta, Z_next_beta, colour,
                    o.bearing_mass_kg),
-      Quat(kin::Rx(beta) * kin::Rz(home.theta3)), Hinge("theta3" + id, Z, home.theta3, false, o, errors.axis_offset_m[2]),
+      Quat(kin::Rx(beta) * kin::Rz(home.theta3)),
+      Hinge("theta3" + id, Z, home.theta3, false, o, errors.axis_offset_m[2]),
       JointHousing((r3 - 0.8 * kJointHalfLength) * Z, Z, kColourPlatform, o.bearing_mass_kg),
       names::LegBody(id, 2), names::LegBody(id, names::kRrrLegLastLink));
   return xml;
@@ -99,11 +102,12 @@ std::string RrrLeg(const kin::MasterGeometry& geometry, kin::Leg k, const kin::R
 // link 4 at the home angle), or sealed with an elastic pin (a stiff spring to the home angle).
 std::string Theta5A(double home, const MasterModelOptions& o, const Vector3d& offset) {
   const std::string name = kin::JointName(kin::MasterJoint::k5A);
-  if (o.pin_theta5A && o.pin_stiffness_Nm_per_rad <= 0.0) return "<!-- theta5A sealed with a pin -->";
+  if (o.pin_theta5A && o.pin_stiffness_Nm_per_rad <= 0.0)
+    return "<!-- theta5A sealed with a pin -->";
   std::string hinge = Hinge(name, Vector3d::UnitX(), home, false, o, offset);
   if (o.pin_theta5A) {
-    hinge.insert(hinge.size() - 2, fmt::format(R"( stiffness="{}" springref="{}")", Num(o.pin_stiffness_Nm_per_rad),
-                                               Num(home)));
+    hinge.insert(hinge.size() - 2, fmt::format(R"( stiffness="{}" springref="{}")",
+                                               Num(o.pin_stiffness_Nm_per_rad), Num(home)));
     hinge = "<!-- theta5A sealed with an elastic pin -->\n              " + hinge;
   }
   return hinge;
@@ -208,16 +212,18 @@ std::string CamerasAndBase(const kin::MasterGeometry& geometry, const Vector3d& 
 
 // The platform: a hub on Z_E, arms to the three platform joints, the handle on Z_E with its
 // sliding grip and trigger.
-std::string Platform(const kin::AsBuiltDevice& device, const Vector3d& cor, const MasterModelOptions& o) {
+std::string Platform(const kin::AsBuiltDevice& device, const Vector3d& cor,
+                     const MasterModelOptions& o) {
   constexpr double kHandleLength = 0.11;
   std::string platform_arms;
   const struct {
     const Vector3d axis;
     double radius;
-  } arms[] = {{device.leg(kin::Leg::kA).v_A_E(),
-               device.leg(kin::Leg::kA).params().leg_A_chain.platform_joint_radius_m - 0.012},
-              {device.leg(kin::Leg::kB).leg_B().v_k_E, o.platform_joint_radius_m - kJointHalfLength},
-              {device.leg(kin::Leg::kC).leg_C().v_k_E, o.platform_joint_radius_m - kJointHalfLength}};
+  } arms[] = {
+      {device.leg(kin::Leg::kA).v_A_E(),
+       device.leg(kin::Leg::kA).params().leg_A_chain.platform_joint_radius_m - 0.012},
+      {device.leg(kin::Leg::kB).leg_B().v_k_E, o.platform_joint_radius_m - kJointHalfLength},
+      {device.leg(kin::Leg::kC).leg_C().v_k_E, o.platform_joint_radius_m - kJointHalfLength}};
   for (const auto& arm : arms) {
     platform_arms +=
         "      " + Link(Vector3d::Zero(), arm.radius * arm.axis, kColourPlatform, 0.0) + "\n";
@@ -271,14 +277,15 @@ struct LastBodyPose {
 LastBodyPose LegALastBody(const kin::MasterGeometry& leg, const kin::UruLegAngles& q) {
   const kin::UruChainDimensions& d = leg.params().leg_A_chain;
   const Matrix3d R1 = kin::Rz(q.theta1), R2 = R1 * kin::Ry(q.theta2), R3 = R2 * kin::Ry(q.theta3);
-  const Vector3d p = R1 * Vector3d(0.0, 0.0, -d.u_joint_depth_m) + R2 * Vector3d(d.link2_length_m, 0.0, 0.0) +
+  const Vector3d p = R1 * Vector3d(0.0, 0.0, -d.u_joint_depth_m) +
+                     R2 * Vector3d(d.link2_length_m, 0.0, 0.0) +
                      R3 * Vector3d(d.link3_length_m, 0.0, 0.0);
   return {p, R3 * kin::Ry(q.theta4) * kin::Rx(q.theta5)};
 }
 LastBodyPose RrrLastBody(const kin::MasterGeometry& leg, kin::Leg k, const kin::RrrLegAngles& q) {
   const kin::MasterGeometryParams& p = leg.params();
-  return {Vector3d::Zero(), leg.rrr_leg(k).R_0k * kin::Rz(q.theta1) * kin::Rx(p.alpha) * kin::Rz(q.theta2) *
-                                kin::Rx(p.beta) * kin::Rz(q.theta3)};
+  return {Vector3d::Zero(), leg.rrr_leg(k).R_0k * kin::Rz(q.theta1) * kin::Rx(p.alpha) *
+                                kin::Rz(q.theta2) * kin::Rx(p.beta) * kin::Rz(q.theta3)};
 }
 
 // The closures (each leg's last body welded onto the platform at its pose from the
@@ -295,10 +302,11 @@ std::string Equalities(const kin::AsBuiltDevice& device, const MasterModelOption
   for (int k = 0; k < 3; ++k) {
     const char* leg = k == 0 ? "A" : k == 1 ? "B" : "C";
     const int last_link = k == 0 ? names::kLegALastLink : names::kRrrLegLastLink;
-    xml += fmt::format(R"(    <weld name="{}" body1="{}" body2="{}" relpose="{} {}" solref="{}" solimp="{}"/>
+    xml += fmt::format(
+        R"(    <weld name="{}" body1="{}" body2="{}" relpose="{} {}" solref="{}" solimp="{}"/>
 )",
-                       names::ClosureWeld(leg), names::kPlatformBody, names::LegBody(leg, last_link), Vec(last[k].p),
-                       Quat(last[k].R), closure_solref, closure_solimp);
+        names::ClosureWeld(leg), names::kPlatformBody, names::LegBody(leg, last_link),
+        Vec(last[k].p), Quat(last[k].R), closure_solref, closure_solimp);
   }
   xml += fmt::format(
       R"(    <weld name="{}" body1="{}" body2="{}" solref="{} {}" solimp="0.9 0.95 0.001"/>
@@ -308,7 +316,8 @@ std::string Equalities(const kin::AsBuiltDevice& device, const MasterModelOption
   return xml;
 }
 
-// Torque motors on the base joints; the hand's finger on the trigger.
+// Torque motors on the base joints, a force motor on the grip's slider; the hand's finger
+// on the trigger.
 std::string Actuators(const MasterModelOptions& o) {
   const std::string ctrl = Num(-o.motor_torque_limit_Nm) + " " + Num(o.motor_torque_limit_Nm);
   std::string xml;
@@ -319,10 +328,12 @@ std::string Actuators(const MasterModelOptions& o) {
                     names::Motor(kin::JointName(joint)), kin::JointName(joint), ctrl);
   }
   xml += fmt::format(
-      R"(    <position name="{}" joint="{}" kp="{}" ctrllimited="true" ctrlrange="0 {}"/>
+      R"(    <motor name="{}" joint="{}" gear="1" ctrllimited="true" ctrlrange="{} {}"/>
+    <position name="{}" joint="{}" kp="{}" ctrllimited="true" ctrlrange="0 {}"/>
 )",
-      names::kFingerActuator, names::kTriggerJoint, Num(o.finger_stiffness_Nm_per_rad),
-      Num(o.trigger_range_rad));
+      names::kSliderMotor, names::kSliderJoint, Num(-o.slider_force_limit_N),
+      Num(o.slider_force_limit_N), names::kFingerActuator, names::kTriggerJoint,
+      Num(o.finger_stiffness_Nm_per_rad), Num(o.trigger_range_rad));
   return xml;
 }
 
@@ -357,15 +368,17 @@ Parts MasterMjcfParts(const kin::AsBuiltDevice& device, const MasterModelOptions
       CamerasAndBase(device.nominal(), cor, o, camera_prefix) + Platform(device, cor, o) +
       UruLeg(device.leg(kin::Leg::kA), home.leg_A, errors.A, cor, o) +
       RrrLeg(device.leg(kin::Leg::kB), kin::Leg::kB, home.leg_B, errors.B, cor, o, kColourLegB) +
-      RrrLeg(device.leg(kin::Leg::kC), kin::Leg::kC, home.leg_C, errors.C, cor, o, kColourLegC) + Hand(cor, o);
+      RrrLeg(device.leg(kin::Leg::kC), kin::Leg::kC, home.leg_C, errors.C, cor, o, kColourLegC) +
+      Hand(cor, o);
   parts.equality = Equalities(device, o);
   parts.actuator = Actuators(o);
   parts.sensor = Sensors(o);
-  parts.custom = fmt::format(R"(    <text name="{}" data="{}"/>
+  parts.custom =
+      fmt::format(R"(    <text name="{}" data="{}"/>
     <text name="{}" data="{}"/>
 )",
-                             names::kGeometryText, kin::GeometryFingerprint(device.nominal().params()),
-                             names::kDeviceText, device.is_nominal() ? "nominal" : "as built");
+                  names::kGeometryText, kin::GeometryFingerprint(device.nominal().params()),
+                  names::kDeviceText, device.is_nominal() ? "nominal" : "as built");
   return parts;
 }
 
@@ -379,11 +392,15 @@ std::string MasterMjcf(const kin::AsBuiltDevice& device, const MasterModelOption
   const std::string pin =
       !o.pin_theta5A ? ""
       : o.pin_stiffness_Nm_per_rad <= 0.0
-          ? "\n     Pinned: the Z5A joint is sealed with a pin (no theta5A hinge: link 5 is rigid on link 4\n"
+          ? "\n     Pinned: the Z5A joint is sealed with a pin (no theta5A hinge: link 5 is rigid "
+            "on link 4\n"
             "     at the home angle), so X_E stays horizontal and phi = 0 (paper section 5)."
-          : fmt::format("\n     Pinned: the Z5A joint is sealed with an elastic pin, a spring of {} N m/rad to its home\n"
-                        "     angle, so that X_E stays close to horizontal and phi close to 0 (paper section 5).",
-                        Num(o.pin_stiffness_Nm_per_rad));
+          : fmt::format(
+                "\n     Pinned: the Z5A joint is sealed with an elastic pin, a spring of {} N "
+                "m/rad to its home\n"
+                "     angle, so that X_E stays close to horizontal and phi close to 0 (paper "
+                "section 5).",
+                Num(o.pin_stiffness_Nm_per_rad));
   world.comment = fmt::format(
       R"(The special SPM master of Saafi et al. 2020 (leg A URU, legs B and C RRR), generated
      by `spmtwin model master` from the geometry the solvers use{}; do not edit by hand.
@@ -394,7 +411,8 @@ std::string MasterMjcf(const kin::AsBuiltDevice& device, const MasterModelOption
      platform-side half of its last revolute joint) at the pose the kinematics gives it at
      home. The hand (a mocap body) holds the handle's sliding grip through a compliant
      weld; its finger drives the trigger.{})",
-      device.is_nominal() ? "" : ",\n     as built: with the errors of manufacture of its as-built file",
+      device.is_nominal() ? ""
+                          : ",\n     as built: with the errors of manufacture of its as-built file",
       Vec(Vector3d(o.cor_x_m, o.cor_y_m, o.cor_height_m)), pin);
   return Document(world, MasterMjcfParts(device, o, ""));
 }

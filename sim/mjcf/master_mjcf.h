@@ -35,6 +35,7 @@ struct MasterModelOptions {
   double joint_armature_kgm2 = 1e-5;  // passive joints (bearings, encoder disks)
   double motor_armature_kgm2 = 2e-5;  // the three actuated joints (motor rotors)
   double motor_torque_limit_Nm = 0.5;
+  double slider_force_limit_N = 5.0;  // the grip's slider motor (force feedback along Z_E)
   // Link masses (kg): tens of grams, as on a desktop haptic device.
   double link_mass_kg = 0.03;
   double bearing_mass_kg = 0.005;  // the platform-side half of each last joint

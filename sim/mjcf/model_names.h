@@ -11,7 +11,7 @@ namespace spmtwin::mjcf::names {
 
 // The master. Its hinges are named as kin::kMasterJointNames ("theta2B").
 inline constexpr const char* kPlatformBody = "platform";
-inline constexpr const char* kPlatformJoint = "platform_free";  // free: the legs alone hold it
+inline constexpr const char* kPlatformJoint = "platform_free";       // free: the legs alone hold it
 inline constexpr const char* kPlatformQuatSensor = "platform_quat";  // framequat: the ground truth
 inline constexpr const char* kHandBody = "hand";                     // a mocap body
 inline constexpr const char* kHandGripWeld = "hand_grip";  // the weld of the hand on the grip
@@ -21,6 +21,8 @@ inline constexpr const char* kTriggerJoint = "handle_trigger";
 inline constexpr const char* kTriggerBody = "handle_trigger";
 inline constexpr const char* kFingerActuator = "hand_finger";  // the hand's finger on the trigger
 inline constexpr const char* kHandleTipSite = "handle_tip";
+// The force motor on the grip's slider (force feedback along Z_E, N).
+inline constexpr const char* kSliderMotor = "motor_handle_slider";
 // Leg k's bodies are "leg_<k>_link<n>", n = 1 .. kLastLink; the last one is welded onto the
 // platform by "close_leg_<k>".
 inline constexpr int kLegALastLink = 5;
@@ -47,6 +49,16 @@ inline constexpr const char* kToolTipSite = "slave_tool_tip";
 inline constexpr const char* kInstrumentQuatSensor = "slave_instrument_quat";
 inline constexpr const char* kToolTipSensor = "slave_tool_tip_pos";
 inline constexpr const char* kTissueGeom = "tissue";
+// The tissue: a body on a vertical slide (its indentation, m) with the tissue's stiffness
+// and damping on the joint (a Kelvin-Voigt element); its jointpos sensor is the truth.
+inline constexpr const char* kTissueBody = "tissue";
+inline constexpr const char* kTissueJoint = "tissue_indentation";
+// The instrument's distal force/torque sensor: the wrist (with the jaws) is a body welded to
+// the shaft, the sensor site between them; force and torque sensors on that site.
+inline constexpr const char* kWristBody = "slave_wrist";
+inline constexpr const char* kForceTorqueSite = "slave_ft_site";
+inline constexpr const char* kForceSensor = "slave_ft_force";
+inline constexpr const char* kTorqueSensor = "slave_ft_torque";
 inline std::string ServoPosition(std::string_view joint) { return std::string(joint) + "_pos"; }
 inline std::string ServoVelocity(std::string_view joint) { return std::string(joint) + "_vel"; }
 

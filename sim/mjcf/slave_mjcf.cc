@@ -43,11 +43,22 @@ std::string CamerasColumnAndTissue(const kin::SlaveKinematics& slave, const Slav
       Vec(Vector3d(joint1.x(), joint1.y() + 0.12, joint1.z() - 0.06)),
       Vec(Vector3d(joint1.x(), joint1.y() + 0.12, 0.01)),
       Vec(Vector3d(joint1.x(), joint1.y() + 0.12, joint1.z() - 0.06)), Vec(joint1 - 0.04 * u1));
+  constexpr double kGravity_m_s2 = 9.81;
+  const double sag_m = o.tissue_mass_kg * kGravity_m_s2 / o.tissue_stiffness_N_per_m;
   w += fmt::format(
-      R"(    <geom name="{}" type="box" size="0.09 0.09 0.03" pos="{}" material="tissue" contype="0" conaffinity="1" solref="0.01 1" solimp="0.9 0.95 0.002" friction="0.8 0.005 0.0001"/>
-    <geom type="cylinder" size="0.012 0.003" pos="{}" rgba="0.95 0.9 0.3 0.5" group="1"/>
+      R"(    <body name="{body}" pos="{pos}">
+      <joint name="{joint}" type="slide" axis="0 0 1" limited="true" range="-{max_indentation} 0.005" stiffness="{k}" springref="{sag}" damping="{c}" armature="0"/>
+      <geom name="{geom}" type="box" size="0.09 0.09 0.03" mass="{mass}" material="tissue" contype="0" conaffinity="1" priority="1" solref="0.001 1" solimp="0.99 0.999 0.0005" friction="0.8 0.005 0.0001"/>
+    </body>
+    <geom type="cylinder" size="0.012 0.003" pos="{rcm}" rgba="0.95 0.9 0.3 0.5" group="1"/>
 )",
-      names::kTissueGeom, Vec(rcm - (o.tissue_depth_m + 0.03) * Vector3d::UnitZ()), Vec(rcm));
+      fmt::arg("body", names::kTissueBody), fmt::arg("joint", names::kTissueJoint),
+      fmt::arg("geom", names::kTissueGeom),
+      fmt::arg("pos", Vec(rcm - (o.tissue_depth_m + 0.03) * Vector3d::UnitZ())),
+      fmt::arg("max_indentation", Num(o.tissue_max_indentation_m)),
+      fmt::arg("k", Num(o.tissue_stiffness_N_per_m)), fmt::arg("sag", Num(sag_m)),
+      fmt::arg("c", Num(o.tissue_damping_Ns_per_m)), fmt::arg("mass", Num(o.tissue_mass_kg)),
+      fmt::arg("rcm", Vec(rcm)));
   return w;
 }
 
@@ -83,15 +94,19 @@ std::string Chain(const kin::SlaveKinematics& slave, const SlaveModelOptions& o)
           <site name="slave_rcm" pos="0 0 0" size="0.003"/>
           <body name="slave_instrument">
             <joint name="{insertion_joint}" type="slide" axis="0 0 1" ref="0" limited="true" range="{insertion}" damping="{insertion_damping}" armature="0.05"/>
-            <geom type="capsule" size="0.0035" fromto="0 0 -0.004 0 0 -0.34" material="instrument" mass="{instrument_mass}" contype="1" conaffinity="0"/>
+            <geom type="capsule" size="0.0035" fromto="0 0 -{ft_z} 0 0 -0.34" material="instrument" mass="{instrument_mass}" contype="1" conaffinity="0"/>
             <site name="{tip}" pos="0 0 0" size="0.003"/>
-            <body name="slave_jaw_left">
-              <joint name="{jaw_left}" type="hinge" axis="1 0 0" limited="true" range="0 {half_grip}" damping="0.001" armature="1e-06"/>
-              <geom type="capsule" size="0.0016" fromto="0 0 0 0 -0.002 0.014" material="jaw" mass="{jaw_mass}" contype="1" conaffinity="0"/>
-            </body>
-            <body name="slave_jaw_right">
-              <joint name="{jaw_right}" type="hinge" axis="1 0 0" limited="true" range="-{half_grip} 0" damping="0.001" armature="1e-06"/>
-              <geom type="capsule" size="0.0016" fromto="0 0 0 0 0.002 0.014" material="jaw" mass="{jaw_mass}" contype="1" conaffinity="0"/>
+            <body name="{wrist}">
+              <site name="{ft_site}" pos="0 0 -{ft_z}" size="0.004" rgba="0.9 0.6 0.1 1"/>
+              <geom type="capsule" size="0.0035" fromto="0 0 -{ft_z} 0 0 -0.004" material="instrument" mass="{wrist_mass}" contype="1" conaffinity="0"/>
+              <body name="slave_jaw_left">
+                <joint name="{jaw_left}" type="hinge" axis="1 0 0" limited="true" range="0 {half_grip}" damping="0.001" armature="1e-06"/>
+                <geom type="capsule" size="0.0016" fromto="0 0 0 0 -0.002 0.014" material="jaw" mass="{jaw_mass}" contype="1" conaffinity="0"/>
+              </body>
+              <body name="slave_jaw_right">
+                <joint name="{jaw_right}" type="hinge" axis="1 0 0" limited="true" range="-{half_grip} 0" damping="0.001" armature="1e-06"/>
+                <geom type="capsule" size="0.0016" fromto="0 0 0 0 0.002 0.014" material="jaw" mass="{jaw_mass}" contype="1" conaffinity="0"/>
+              </body>
             </body>
           </body>
         </body>
@@ -115,7 +130,9 @@ std::string Chain(const kin::SlaveKinematics& slave, const SlaveModelOptions& o)
       fmt::arg("holder_mass", Num(o.holder_mass_kg)), fmt::arg("insertion", Range(p.insertion_m)),
       fmt::arg("insertion_damping", Num(20.0 * o.joint_damping_Nms)),
       fmt::arg("instrument_mass", Num(o.instrument_mass_kg)),
-      fmt::arg("half_grip", Num(p.grip_rad.max / 2.0)), fmt::arg("jaw_mass", Num(o.jaw_mass_kg)));
+      fmt::arg("half_grip", Num(p.grip_rad.max / 2.0)), fmt::arg("jaw_mass", Num(o.jaw_mass_kg)),
+      fmt::arg("wrist", names::kWristBody), fmt::arg("ft_site", names::kForceTorqueSite),
+      fmt::arg("ft_z", Num(o.ft_sensor_from_tip_m)), fmt::arg("wrist_mass", Num(o.wrist_mass_kg)));
 }
 
 // A PD servo per joint: a position actuator and a velocity actuator.
@@ -153,9 +170,14 @@ std::string Sensors() {
   }
   xml += fmt::format(R"(    <framequat name="{}" objtype="xbody" objname="{}"/>
     <framepos name="{}" objtype="site" objname="{}"/>
+    <force name="{}" site="{}"/>
+    <torque name="{}" site="{}"/>
+    <jointpos name="{}" joint="{}"/>
 )",
                      names::kInstrumentQuatSensor, names::kInstrumentBody, names::kToolTipSensor,
-                     names::kToolTipSite);
+                     names::kToolTipSite, names::kForceSensor, names::kForceTorqueSite,
+                     names::kTorqueSensor, names::kForceTorqueSite,
+                     names::JointSensor(names::kTissueJoint), names::kTissueJoint);
   return xml;
 }
 

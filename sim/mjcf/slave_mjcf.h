@@ -30,6 +30,19 @@ struct SlaveModelOptions {
   double kp_jaw_Nm_per_rad = 0.5, kv_jaw_Nms_per_rad = 0.005;
   // A tissue block below the RCM that the instrument can touch (top face, m below it).
   double tissue_depth_m = 0.13;
+  // The tissue's mechanics: its top moves down by the indentation d against a spring and a
+  // damper, F = k d + c d' (a Kelvin-Voigt element; soft organs 200-2000 N/m). The block
+  // rides on a vertical slide whose spring rests where gravity leaves the surface at
+  // tissue_depth_m. The instrument meets it through a stiff contact (a 1 ms time constant),
+  // so the tip's depth below the rest surface is the indentation to well under a mm.
+  // A scenario's `tissue` section overrides k and c in the compiled model.
+  double tissue_stiffness_N_per_m = 500.0;
+  double tissue_damping_Ns_per_m = 2.0;
+  double tissue_mass_kg = 0.01;
+  double tissue_max_indentation_m = 0.04;
+  // The instrument's distal part beyond its force/torque sensor (the wrist and the jaws).
+  double wrist_mass_kg = 0.002;
+  double ft_sensor_from_tip_m = 0.012;  // the sensor sits this far up the shaft from the tip
 };
 
 // The slave's contribution to a document (bodies, actuators "<joint>_pos" and

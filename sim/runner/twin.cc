@@ -1,5 +1,7 @@
 #include "sim/runner/twin.h"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "io/input_error.h"
@@ -88,6 +90,25 @@ void CheckModelGeometry(const io::Scenario& scenario, const mjModel* model) {
   }
 }
 
+// The scenario's `tissue` section, set in the compiled model: the slide's spring and damper,
+// and the spring's rest so that gravity still leaves the surface where the model put it.
+void SetTissue(const io::Scenario& scenario, mjModel* model) {
+  if (!scenario.tissue.enabled) return;
+  const int joint = mj_name2id(model, mjOBJ_JOINT, mjcf::names::kTissueJoint);
+  if (joint < 0) {
+    FailAt(scenario, "", "tissue",
+           fmt::format("the model has no tissue (no joint '{}'): use models/teleop.xml or "
+                       "models/slave.xml, or regenerate the model with `spmtwin model teleop`",
+                       mjcf::names::kTissueJoint));
+  }
+  const double weight_N =
+      model->body_subtreemass[model->jnt_bodyid[joint]] * std::abs(model->opt.gravity[2]);
+  const double k = scenario.tissue.stiffness_N_per_m;
+  model->jnt_stiffness[joint] = k;
+  model->dof_damping[model->jnt_dofadr[joint]] = scenario.tissue.damping_Ns_per_m;
+  model->qpos_spring[model->jnt_qposadr[joint]] = weight_N / k;
+}
+
 }  // namespace
 
 Twin::Twin(const io::Scenario& scenario, ControllerRegistry& registry)
@@ -104,6 +125,7 @@ Twin::Twin(const io::Scenario& scenario, ControllerRegistry& registry)
     }
     model_->opt.timestep = scenario.physics_timestep_s;
     master_ = std::make_unique<MasterBinding>(model_.get());
+    SetTissue(scenario, model_.get());
   } catch (const MujocoError& error) {
     throw io::InputError(fmt::format("{}: model: {}", source, error.what()));
   }
@@ -126,10 +148,25 @@ Twin::Twin(const io::Scenario& scenario, ControllerRegistry& registry)
   loop_ = std::make_unique<ControlLoop>(model_.get(), data_.get(), scenario.control_rate_hz);
   loop_->Add(sensors_.get(), "the master's sensors");
   loop_->ReserveForEnvironment(master_->finger());
-  loop_->BeforeStep([this, &scenario](double t, mjData* d) {
+  const int grip_weld = mj_name2id(model_.get(), mjOBJ_EQUALITY, mjcf::names::kHandGripWeld);
+  loop_->BeforeStep([this, &scenario, grip_weld](double t, mjData* d) {
+    if (t >= scenario.hand_release_s && grip_weld >= 0) {
+      model_->eq_active[grip_weld] = 0;  // hands off: the handle is left to the motors
+      master_->SetFinger(d, 0.0);
+      return;
+    }
     master_->SetHand(d, scenario.hand.At(t), scenario.hand_slider_m.At(t));
     master_->SetFinger(d, scenario.hand_trigger_rad.At(t));
   });
+  if (mj_name2id(model_.get(), mjOBJ_BODY, mjcf::names::kSlaveFirstLink) >= 0) {
+    try {
+      slave_forces_ = std::make_unique<SlaveForceRecorder>(model_.get());
+    } catch (const MujocoError& error) {
+      throw io::InputError(
+          fmt::format("{}: model: the slave has no force sensing: {}", source, error.what()));
+    }
+    loop_->AfterStep([this](const mjData* d) { slave_forces_->Update(model_.get(), d); });
+  }
   for (const io::ControllerSpec& spec : scenario.controllers)
     AddController(scenario, spec, registry);
 
@@ -140,6 +177,10 @@ Twin::Twin(const io::Scenario& scenario, ControllerRegistry& registry)
   for (const LoadedController& c : controllers_) {
     log_recorders_.push_back(c.controller.get());
     summary_recorders_.push_back(c.controller.get());
+  }
+  if (slave_forces_) {
+    log_recorders_.push_back(slave_forces_.get());
+    summary_recorders_.push_back(slave_forces_.get());
   }
   log_recorders_.push_back(mechanism_.get());
 }
@@ -170,6 +211,7 @@ void Twin::AddController(const io::Scenario& scenario, const io::ControllerSpec&
   context.data = data_.get();
   context.geometry = &scenario.geometry;
   context.joint_readings = &sensors_->readings();
+  context.slave_forces = slave_forces_ ? &slave_forces_->readings() : nullptr;
   context.control_rate_hz = scenario.control_rate_hz;
   context.duration_s = scenario.duration_s;
   context.log_wall_clock = scenario.log_solve_time;

@@ -61,6 +61,7 @@ class Twin {
   std::vector<LoadedController> controllers_;
   std::unique_ptr<GroundTruthRecorder> truth_;
   std::unique_ptr<MechanismRecorder> mechanism_;
+  std::unique_ptr<SlaveForceRecorder> slave_forces_;  // with a slave and its tissue
   std::vector<Recorder*> log_recorders_;
   std::vector<const Recorder*> summary_recorders_;
 };

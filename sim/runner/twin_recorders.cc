@@ -1,6 +1,8 @@
 #include "sim/runner/twin_recorders.h"
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 #include "src/math/rotation.h"
 
@@ -41,6 +43,52 @@ void MechanismRecorder::Summarize(SummaryWriter& summary) const {
   summary.Number("max_m", closure_max_m_);
   summary.EndObject();
   summary.Number("hand_lag_max_rad", hand_lag_max_rad_);
+}
+
+namespace {
+
+void WrenchColumns(LogRow& row, const char* prefix, const SlaveWrench& w) {
+  const std::string p(prefix);
+  row.Number(p + "_fx_N", w.force_N.x());
+  row.Number(p + "_fy_N", w.force_N.y());
+  row.Number(p + "_fz_N", w.force_N.z());
+  row.Number(p + "_mx_Nm", w.moment_rcm_Nm.x());
+  row.Number(p + "_my_Nm", w.moment_rcm_Nm.y());
+  row.Number(p + "_mz_Nm", w.moment_rcm_Nm.z());
+}
+
+}  // namespace
+
+void SlaveForceRecorder::Record(const ControlTick& tick, LogRow& row) {
+  (void)tick;
+  const SlaveForceReadings& r = readings_;
+  if (r.contacts > 0) {
+    ++contact_ticks_;
+    peak_N_ = std::max(peak_N_, r.contact.force_N.norm());
+    sensor_sum_squares_ += (r.sensor.force_N - r.contact.force_N).squaredNorm();
+    servo_sum_squares_ += (r.servo_estimate.force_N - r.contact.force_N).squaredNorm();
+  }
+  row.Integer("instrument_contacts", r.contacts);
+  WrenchColumns(row, "contact", r.contact);
+  WrenchColumns(row, "ft", r.sensor);
+  WrenchColumns(row, "servo", r.servo_estimate);
+  row.Number("tissue_indentation_m", r.tissue_indentation_m);
+  row.Number("tissue_force_N", r.tissue_model_force_N);
+}
+
+void SlaveForceRecorder::Summarize(SummaryWriter& out) const {
+  const double n = static_cast<double>(std::max(contact_ticks_, 1L));
+  const double sensor_rms = std::sqrt(sensor_sum_squares_ / n);
+  const double servo_rms = std::sqrt(servo_sum_squares_ / n);
+  const double percent = peak_N_ > 0.0 ? 100.0 / peak_N_ : 0.0;
+  out.BeginObject("slave_forces");
+  out.Integer("contact_ticks", contact_ticks_);
+  out.Number("contact_peak_N", peak_N_);
+  out.Number("ft_sensor_rms_error_N", sensor_rms);
+  out.Number("ft_sensor_rms_error_percent_of_peak", sensor_rms * percent);
+  out.Number("servo_estimate_rms_error_N", servo_rms);
+  out.Number("servo_estimate_rms_error_percent_of_peak", servo_rms * percent);
+  out.EndObject();
 }
 
 }  // namespace spmtwin::sim

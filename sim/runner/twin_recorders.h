@@ -3,6 +3,7 @@
 
 #include "sim/controller.h"
 #include "sim/master_binding.h"
+#include "sim/slave_forces.h"
 #include "src/trajectory/hand_trajectory.h"
 
 namespace spmtwin::sim {
@@ -34,6 +35,26 @@ class MechanismRecorder final : public Recorder {
   double closure_max_rad_ = 0.0, closure_sum_rad_ = 0.0, closure_max_m_ = 0.0,
          hand_lag_max_rad_ = 0.0;
   long ticks_ = 0;
+};
+
+// The forces on the slave's instrument (sim/slave_forces.h), read after every physics step
+// and logged at each tick: contact_*, ft_*, servo_* (force_N x/y/z, moment about the RCM
+// x/y/z Nm), tissue_indentation_m, tissue_force_N, instrument_contacts. summary.json
+// `slave_forces`: the peak contact force and each measurement's RMS error against the
+// contact force over the ticks in contact (N, and % of the peak).
+class SlaveForceRecorder final : public Recorder {
+ public:
+  explicit SlaveForceRecorder(const mjModel* model) : sensing_(model) {}
+  void Update(const mjModel* m, const mjData* d) { readings_ = sensing_.Read(m, d); }
+  const SlaveForceReadings& readings() const { return readings_; }
+  void Record(const ControlTick& tick, LogRow& row) override;
+  void Summarize(SummaryWriter& summary) const override;
+
+ private:
+  SlaveForceSensing sensing_;
+  SlaveForceReadings readings_;
+  double peak_N_ = 0.0, sensor_sum_squares_ = 0.0, servo_sum_squares_ = 0.0;
+  long contact_ticks_ = 0;
 };
 
 }  // namespace spmtwin::sim
