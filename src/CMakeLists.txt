@@ -18,6 +18,7 @@ add_library(spmtwin_kin
   fkm/fkm_solver.cc
   slave/slave_kinematics.cc
   teleop/teleop_mapping.cc
+  teleop/passivity.cc
   sensors/sensor_model.cc
   trajectory/hand_trajectory.cc
 )

@@ -1,8 +1,9 @@
-# spmtwin::controllers: the built-in controllers (fkm_monitor, teleop), registered through
+# spmtwin::controllers: the built-in controllers (fkm_monitor, teleop, gravity_compensation), registered through
 # the same table entries plugins export (sim/controller.h).
 add_library(spmtwin_controllers
   fkm_monitor.cc
   teleop_controller.cc
+  gravity_compensation.cc
   builtin_controllers.cc
 )
 add_library(spmtwin::controllers ALIAS spmtwin_controllers)

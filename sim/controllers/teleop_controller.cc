@@ -4,8 +4,13 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
 #include "sim/mjcf/model_names.h"
+#include "sim/mujoco_model.h"
 #include "src/core/units.h"
+#include "src/master/master_jacobian.h"
 #include "src/math/rotation.h"
 
 namespace spmtwin::sim {
@@ -23,9 +28,20 @@ std::unique_ptr<Controller> CreateTeleop(const ControllerContext& context) {
   if (mj_name2id(context.model, mjOBJ_BODY, mjcf::names::kSlaveFirstLink) < 0) {
     context.params->Fail("", "the model has no slave (use models/teleop.xml)");
   }
+  if (options.haptics.force_feedback) {
+    if (context.slave_forces == nullptr)
+      context.params->Fail("force_feedback", "the model's slave has no force sensing");
+    try {
+      MasterStatics check(context.model);
+    } catch (const MujocoError& error) {
+      context.params->Fail("force_feedback", std::string("the model lacks the master's motors: ") +
+                                                 error.what() +
+                                                 " (regenerate it: spmtwin model teleop)");
+    }
+  }
   return std::make_unique<TeleopController>(*context.geometry, context.model, context.data,
                                             context.joint_readings, context.control_rate_hz,
-                                            options);
+                                            options, context.slave_forces);
 }
 
 }  // namespace
@@ -63,6 +79,52 @@ TeleopOptions ParseTeleopParams(ControllerParams& p, double duration_s) {
   o.max_grip_speed_rad_s = PositiveNumber(p, "max_grip_speed_rad_s", o.max_grip_speed_rad_s);
   o.singularity_margin_rad = p.Angle("singularity_margin", o.singularity_margin_rad);
   o.start_insertion_m = p.Number("start_insertion_m", o.start_insertion_m);
+  HapticOptions& h = o.haptics;
+  if (p.Has("force_feedback")) {
+    const std::unique_ptr<ControllerParams> f = p.Map("force_feedback");
+    h.force_feedback = f->Boolean("enabled", true);
+    const std::string source = f->String("source", "sensor");
+    if (source == "sensor")
+      h.source = FeedbackSource::kSensor;
+    else if (source == "servo_estimate")
+      h.source = FeedbackSource::kServoEstimate;
+    else if (source == "contact")
+      h.source = FeedbackSource::kContact;
+    else
+      f->Fail("source", "unknown source '" + source + "' (sensor, servo_estimate or contact)");
+    h.feedback_scale = f->Number("scale", h.feedback_scale);
+    if (!(h.feedback_scale >= 0.0 && h.feedback_scale <= 100.0))
+      f->Fail("scale", "must be a number in [0, 100]");
+  }
+  o.command_filter_hz = p.Number("command_filter_hz", 0.0);
+  if (!(o.command_filter_hz >= 0.0 && o.command_filter_hz < 1e5))
+    p.Fail("command_filter_hz", "must be a non-negative number of Hz (0: off)");
+  h.delay_s = p.Number("delay_s", 0.0);
+  if (!(h.delay_s >= 0.0 && h.delay_s <= 1.0)) p.Fail("delay_s", "must be in [0, 1] s");
+  if (p.Has("passivity")) {
+    const std::unique_ptr<ControllerParams> pc = p.Map("passivity");
+    h.passivity = pc->Boolean("enabled", true);
+    h.passivity_max_damping = pc->Number("max_damping", h.passivity_max_damping);
+    if (!(h.passivity_max_damping > 0.0 && h.passivity_max_damping < 1e6))
+      pc->Fail("max_damping", "must be a positive number (N m s/rad)");
+    h.passivity_max_admittance = pc->Number("max_admittance", h.passivity_max_admittance);
+    if (!(h.passivity_max_admittance > 0.0 && h.passivity_max_admittance < 1e6))
+      pc->Fail("max_admittance", "must be a positive number (rad/(N m s))");
+    h.passivity_margin_J = pc->Number("margin_J", h.passivity_margin_J);
+    if (!(h.passivity_margin_J >= 0.0 && h.passivity_margin_J <= 1.0))
+      pc->Fail("margin_J", "must be in [0, 1] J");
+  }
+  if (p.HasAngle("follow_error")) {
+    h.follow_error_tolerance_rad = p.Angle("follow_error", 0.0);
+    if (!(h.follow_error_tolerance_rad > 0.0)) p.Fail("follow_error_deg", "must be positive");
+  }
+  if (p.Has("stability_window_s")) {
+    const std::vector<std::vector<double>> window = p.NumberRows("stability_window_s", 2);
+    if (window.size() != 1 || !(window[0][1] > window[0][0]) || window[0][0] < 0.0 ||
+        window[0][1] > duration_s)
+      p.Fail("stability_window_s", "expected [[start, end]] with 0 <= start < end <= duration_s");
+    h.stability_window_s = {window[0][0], window[0][1]};
+  }
   for (const std::vector<double>& interval : p.NumberRows("clutch_s", 2)) {
     const double start = interval[0], end = interval[1];
     if (!(end > start) || start < 0.0 || end > duration_s) {
@@ -75,13 +137,28 @@ TeleopOptions ParseTeleopParams(ControllerParams& p, double duration_s) {
 
 TeleopController::TeleopController(const kin::MasterGeometry& master, const mjModel* model,
                                    mjData* data, const kin::MasterJointAngles* joint_readings,
-                                   double control_rate_hz, TeleopOptions options)
+                                   double control_rate_hz, TeleopOptions options,
+                                   const SlaveForceReadings* slave_forces)
     : master_binding_(model),
       slave_binding_(model),
       joint_readings_(joint_readings),
       options_(std::move(options)),
       forward_model_(master, options_.method),
-      mapping_(options_.mapping) {
+      mapping_(options_.mapping),
+      geometry_(master),
+      control_period_s_(1.0 / control_rate_hz),
+      to_slave_(options_.haptics.delay_s),
+      to_master_(options_.haptics.delay_s),
+      slave_forces_(slave_forces),
+      master_port_(kin::PassivityPort::Side::kMaster, options_.haptics.passivity,
+                   options_.haptics.passivity_max_damping, options_.haptics.passivity_margin_J),
+      slave_port_(kin::PassivityPort::Side::kSlave, options_.haptics.passivity,
+                  options_.haptics.passivity_max_admittance, options_.haptics.passivity_margin_J) {
+  if (options_.haptics.force_feedback) {
+    if (slave_forces_ == nullptr)
+      throw MujocoError("force feedback needs the slave's force sensing");
+    motors_ = std::make_unique<MasterStatics>(model);
+  }
   limits_.max_joint_step_rad = options_.max_joint_speed_rad_s / control_rate_hz;
   limits_.max_insertion_step_m = options_.max_insertion_speed_m_s / control_rate_hz;
   limits_.max_grip_step_rad = options_.max_grip_speed_rad_s / control_rate_hz;
@@ -103,26 +180,59 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
   }
   const kin::SlavePose previous_pose = slave_.Forward(previous_command_);
 
+  // The master's side: its forward model and buttons, sent to the slave.
   const kin::FkmResult fkm = forward_model_.Solve(*joint_readings_);
+  const bool master_clutched = options_.ClutchPressed(tick.time_s);
+  MasterSample sent;
+  sent.valid = kin::HasValue(fkm.status);
+  sent.clutched = master_clutched;
+  if (sent.valid) {
+    const kin::MasterCommand raw{fkm.R_0E, master_binding_.Slider(tick.data),
+                                 master_binding_.Trigger(tick.data)};
+    if (options_.command_filter_hz <= 0.0 || !have_filtered_) {
+      filtered_ = raw;
+      have_filtered_ = true;
+    } else {
+      const double a = 1.0 - std::exp(-2.0 * M_PI * options_.command_filter_hz * control_period_s_);
+      const Eigen::Quaterniond from(filtered_.R_0E), to(raw.R_0E);
+      filtered_.R_0E = from.slerp(a, to).normalized().toRotationMatrix();
+      filtered_.slider_m += a * (raw.slider_m - filtered_.slider_m);
+      filtered_.trigger_rad += a * (raw.trigger_rad - filtered_.trigger_rad);
+    }
+    sent.command = filtered_;
+  }
+  sent.in_J = master_port_.in_J();
+  to_slave_.Push(tick.time_s, sent);
+
+  // The slave's side, on what has arrived.
+  const MasterSample& arrived = to_slave_.Received(tick.time_s);
   now.fkm_status = fkm.status;
-  now.clutched = options_.ClutchPressed(tick.time_s);
+  now.clutched = arrived.clutched;
+  const kin::SlavePose simulated = slave_binding_.InstrumentPose(tick.data);
+  now.follow_error_rad = kin::RotationAngleBetween(simulated.R_ST, previous_pose.R_ST);
+  if (now.follow_error_rad > options_.haptics.follow_error_tolerance_rad && !fault_) {
+    fault_ = true;
+    summary_.fault_time_s = tick.time_s;
+  }
+  now.fault = fault_;
   kin::SlavePose target = previous_pose;  // hold, unless the mapping says otherwise
-  if (!kin::HasValue(fkm.status)) {
+  if (fault_) {
+    // The slave holds where it was last sent; nothing re-engages.
+  } else if (!arrived.valid) {
     now.fkm_hold = true;  // hold, and re-engage once the forward model answers again
   } else if (now.clutched) {
     // The slave holds; the mapping re-engages on release.
   } else {
-    const kin::MasterCommand master{fkm.R_0E, master_binding_.Slider(tick.data),
-                                    master_binding_.Trigger(tick.data)};
     if (!mapping_.engaged()) {
-      mapping_.Engage(master, previous_pose);
+      mapping_.Engage(arrived.command, previous_pose);
       now.engaged_now = true;
     }
-    target = mapping_.Map(master);
+    target = mapping_.Map(arrived.command);
   }
-  if ((now.clutched || now.fkm_hold) && mapping_.engaged())
+  if ((now.clutched || now.fkm_hold || fault_) && mapping_.engaged())
     mapping_ = kin::TeleopMapping(options_.mapping);
 
+  if (slave_forces_ != nullptr) target = SlavePassivity(previous_pose, target, arrived, now);
   now.command = kin::ComputeSlaveCommand(slave_, target, previous_command_, limits_);
   const double dt = tick.time_s - previous_time_s_;
   kin::SlaveJoints velocity;
@@ -135,9 +245,138 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
   slave_binding_.Command(commands, now.command.q, velocity);
   now.commanded = slave_.Forward(now.command.q);
   now.command_step_rad = kin::RotationAngleBetween(now.commanded.R_ST, previous_pose.R_ST);
+
+  // The slave's wrench, sent back; the master renders what has arrived.
+  if (slave_forces_ != nullptr) {
+    const SlaveForceReadings& f = *slave_forces_;
+    const SlaveWrench& w = options_.haptics.source == FeedbackSource::kSensor ? f.sensor
+                           : options_.haptics.source == FeedbackSource::kServoEstimate
+                               ? f.servo_estimate
+                               : f.contact;
+    const Eigen::Vector3d axis = simulated.R_ST.col(2);  // the instrument, into the patient
+    // The slave port books the motion the servos were sent, against the measured effort.
+    const Eigen::Vector4d flow = SlaveFlow(previous_pose, slave_.Forward(now.command.q));
+    slave_port_.Account(MeasuredEffort(simulated), flow, arrived.in_J, control_period_s_);
+    to_master_.Push(tick.time_s, {w.moment_rcm_Nm, w.force_N.dot(axis), slave_port_.in_J()});
+    now.environment_moment_S_Nm = f.contact.moment_rcm_Nm;
+    now.environment_axial_N = f.contact.force_N.dot(axis);
+  }
+  if (motors_) RenderFeedback(tick, fkm, master_clutched, commands, now);
+
   previous_command_ = now.command.q;
   previous_time_s_ = tick.time_s;
   last_ = now;
+}
+
+Eigen::Vector4d TeleopController::SlaveFlow(const kin::SlavePose& from,
+                                            const kin::SlavePose& to) const {
+  const Eigen::AngleAxisd turn(to.R_ST * from.R_ST.transpose());
+  Eigen::Vector4d flow;
+  flow << turn.angle() * turn.axis() / control_period_s_,
+      (to.insertion_m - from.insertion_m) / control_period_s_;
+  return flow;
+}
+
+Eigen::Vector4d TeleopController::MeasuredEffort(const kin::SlavePose& pose) const {
+  const SlaveForceReadings& f = *slave_forces_;
+  const SlaveWrench& w = options_.haptics.source == FeedbackSource::kSensor ? f.sensor
+                         : options_.haptics.source == FeedbackSource::kServoEstimate
+                             ? f.servo_estimate
+                             : f.contact;
+  Eigen::Vector4d effort;
+  effort << w.moment_rcm_Nm, w.force_N.dot(pose.R_ST.col(2));
+  return effort;
+}
+
+kin::SlavePose TeleopController::SlavePassivity(const kin::SlavePose& previous,
+                                                const kin::SlavePose& target,
+                                                const MasterSample& arrived, TeleopTick& now) {
+  const Eigen::Vector4d flow = SlaveFlow(previous, target);
+  now.slave_port =
+      slave_port_.Step(MeasuredEffort(previous), flow, arrived.in_J, control_period_s_);
+  if (now.slave_port.gain <= 0.0) return target;
+  // The motion the controller allows, from the previous command.
+  const Eigen::Vector4d& allowed = now.slave_port.value;
+  kin::SlavePose pose = target;
+  const Eigen::Vector3d turn = allowed.head<3>() * control_period_s_;
+  const double angle = turn.norm();
+  pose.R_ST = (angle > 0.0 ? Eigen::AngleAxisd(angle, turn / angle).toRotationMatrix()
+                           : Eigen::Matrix3d::Identity()) *
+              previous.R_ST;
+  pose.insertion_m = previous.insertion_m + allowed(3) * control_period_s_;
+  return pose;
+}
+
+void TeleopController::RenderFeedback(const ControlTick& tick, const kin::FkmResult& fkm,
+                                      bool master_clutched, ActuatorCommands& commands,
+                                      TeleopTick& now) {
+  const SlaveSample& arrived = to_master_.Received(tick.time_s);
+  const kin::TeleopMappingParams& map = options_.mapping;
+  const double scale = options_.haptics.feedback_scale;
+  const bool valid = kin::HasValue(fkm.status);
+  const double slider_m = master_binding_.Slider(tick.data);
+  // The handle's velocity, from the forward model's orientations and the slider's sensor
+  // (what the device itself knows).
+  Eigen::Vector4d velocity = Eigen::Vector4d::Zero();
+  const double dt = control_period_s_;
+  // (The filtered pose when the command is filtered: its noise would be damping noise.)
+  const Eigen::Matrix3d& R_0E = filtered_.R_0E;
+  const double slider_now_m = slider_m;  // the slider's own sensor is exact
+  if (valid && have_previous_master_) {
+    const Eigen::AngleAxisd turn(R_0E * previous_R_0E_.transpose());
+    velocity.head<3>() = turn.angle() * turn.axis() / dt;
+    velocity(3) = (slider_now_m - previous_slider_m_) / dt;
+  }
+  if (valid) {
+    previous_R_0E_ = R_0E;
+    previous_slider_m_ = slider_now_m;
+    have_previous_master_ = true;
+  }
+  // Power for power through the motion mapping: omega_S = k R_SM omega_M, so m_M = k R_SM^T m_S;
+  // insertion = s slider, so F_slider = s F_axial.
+  Eigen::Vector4d effort = Eigen::Vector4d::Zero();
+  const bool render = valid && !master_clutched && !fault_ && mapping_.engaged();
+  if (render) {
+    effort.head<3>() = scale * map.rotation_scale * (map.R_SM.transpose() * arrived.moment_S_Nm);
+    effort(3) = scale * map.insertion_scale * arrived.axial_N;
+  }
+  now.master_port = master_port_.Step(effort, velocity, arrived.in_J, dt);
+  effort = now.master_port.value;
+  const kin::MasterJacobian jacobian =
+      valid ? kin::ComputeJacobian(geometry_, fkm.R_0E, kin::BaseAnglesOf(*joint_readings_))
+            : kin::MasterJacobian{};
+  if (!valid || !kin::HasValue(jacobian.status) || !jacobian.J.allFinite()) {
+    // No orientation or no Jacobian: nothing rendered.
+    master_port_.Account(Eigen::Vector4d::Zero(), velocity, arrived.in_J, dt);
+    return;
+  }
+  Eigen::Vector3d torques = jacobian.J.transpose() * effort.head<3>();
+  // Saturation keeps the direction: the whole torque vector is scaled into the limits.
+  const double largest = torques.cwiseAbs().maxCoeff();
+  if (largest > motors_->motor_limit_Nm()) {
+    torques *= motors_->motor_limit_Nm() / largest;
+    now.feedback_saturated = true;
+  }
+  double slider_force = effort(3);
+  if (std::abs(slider_force) > motors_->slider_limit_N()) {
+    slider_force = std::copysign(motors_->slider_limit_N(), slider_force);
+    now.feedback_saturated = true;
+  }
+  for (int k = 0; k < 3; ++k)
+    commands.Add(motors_->motors()[static_cast<std::size_t>(k)], torques(k));
+  commands.Add(motors_->slider_motor(), slider_force);
+  now.feedback_moment_M_Nm = effort.head<3>();
+  now.motor_torques_Nm = torques;
+  now.slider_force_N = slider_force;
+  // What the motors render on the handle, scaled back to the slave: m = J^-T tau.
+  const Eigen::Vector3d rendered_M = jacobian.J.transpose().partialPivLu().solve(torques);
+  Eigen::Vector4d rendered;
+  rendered << rendered_M, slider_force;
+  master_port_.Account(rendered, velocity, arrived.in_J, dt);
+  if (scale > 0.0) {
+    now.rendered_moment_S_Nm = map.R_SM * rendered_M / (scale * map.rotation_scale);
+    now.rendered_axial_N = slider_force / (scale * map.insertion_scale);
+  }
 }
 
 void TeleopController::Record(const ControlTick& tick, LogRow& row) {
@@ -147,10 +386,40 @@ void TeleopController::Record(const ControlTick& tick, LogRow& row) {
   const double tracking = kin::RotationAngleBetween(t.commanded.R_ST, simulated.R_ST);
   const Eigen::Vector3d tip_cmd = slave_binding_.rcm() + t.commanded.Tip();
   const Eigen::Vector3d tip = slave_binding_.ToolTip(tick.data);
-  const bool contact = tick.data->ncon > 0;
+  const bool contact = slave_forces_ != nullptr ? slave_forces_->contacts > 0 : tick.data->ncon > 0;
   ++ticks_;
   tracking_sum_squares_ += tracking * tracking;
   tip_sum_squares_ += (tip - tip_cmd).squaredNorm();
+  if (contact) {
+    ++contact_ticks_;
+    contact_sum_squares_ += tracking * tracking;
+    contact_tip_sum_squares_ += (tip - tip_cmd).squaredNorm();
+  } else {
+    ++free_ticks_;
+    free_sum_squares_ += tracking * tracking;
+    free_tip_sum_squares_ += (tip - tip_cmd).squaredNorm();
+  }
+  ts.fault_ticks += t.fault;
+  const HapticOptions& h = options_.haptics;
+  if (h.has_stability_window() && tick.time_s >= h.stability_window_s.first &&
+      tick.time_s < h.stability_window_s.second) {
+    ++ts.window_ticks;
+    ts.window_contact_lost_ticks += !contact;
+    window_sum_ += t.environment_axial_N;
+    window_sum_squares_ += t.environment_axial_N * t.environment_axial_N;
+  }
+  if (motors_) {
+    ts.environment_moment_peak_Nm =
+        std::max(ts.environment_moment_peak_Nm, t.environment_moment_S_Nm.norm());
+    ts.environment_axial_peak_N =
+        std::max(ts.environment_axial_peak_N, std::abs(t.environment_axial_N));
+    moment_error_sum_squares_ += (t.rendered_moment_S_Nm - t.environment_moment_S_Nm).squaredNorm();
+    const double axial_error = t.rendered_axial_N - t.environment_axial_N;
+    axial_error_sum_squares_ += axial_error * axial_error;
+    ts.feedback_saturated_ticks += t.feedback_saturated;
+    ts.master_pc_ticks += t.master_port.gain > 0.0;
+    ts.slave_pc_ticks += t.slave_port.gain > 0.0;
+  }
   ts.tracking_max_rad = std::max(ts.tracking_max_rad, tracking);
   ts.engagements += t.engaged_now;
   if (t.engaged_now) ts.engage_jump_max_rad = std::max(ts.engage_jump_max_rad, t.command_step_rad);
@@ -198,6 +467,30 @@ void TeleopController::Record(const ControlTick& tick, LogRow& row) {
   row.Number("singularity_margin_rad", t.command.singularity_margin_rad);
   row.Number("command_step_rad", t.command_step_rad);
   row.Integer("tissue_contact", contact);
+  row.Integer("fault", t.fault);
+  row.Number("follow_error_rad", t.follow_error_rad);
+  if (motors_) {
+    row.Number("fb_mx_Nm", t.feedback_moment_M_Nm.x());  // asked of the motors, master frame
+    row.Number("fb_my_Nm", t.feedback_moment_M_Nm.y());
+    row.Number("fb_mz_Nm", t.feedback_moment_M_Nm.z());
+    row.Number("fb_tau_1A_Nm", t.motor_torques_Nm(0));
+    row.Number("fb_tau_1B_Nm", t.motor_torques_Nm(1));
+    row.Number("fb_tau_1C_Nm", t.motor_torques_Nm(2));
+    row.Number("fb_slider_N", t.slider_force_N);
+    row.Integer("fb_saturated", t.feedback_saturated);
+    row.Number("rendered_mx_Nm", t.rendered_moment_S_Nm.x());  // scaled back, slave frame
+    row.Number("rendered_my_Nm", t.rendered_moment_S_Nm.y());
+    row.Number("rendered_mz_Nm", t.rendered_moment_S_Nm.z());
+    row.Number("rendered_axial_N", t.rendered_axial_N);
+    row.Number("environment_mx_Nm", t.environment_moment_S_Nm.x());
+    row.Number("environment_my_Nm", t.environment_moment_S_Nm.y());
+    row.Number("environment_mz_Nm", t.environment_moment_S_Nm.z());
+    row.Number("environment_axial_N", t.environment_axial_N);
+    row.Number("pc_master_observer_J", t.master_port.observer_J);
+    row.Number("pc_master_alpha", t.master_port.gain);
+    row.Number("pc_slave_observer_J", t.slave_port.observer_J);
+    row.Number("pc_slave_beta", t.slave_port.gain);
+  }
 }
 
 TeleopSummary TeleopController::summary() const {
@@ -205,7 +498,25 @@ TeleopSummary TeleopController::summary() const {
   if (ticks_ > 0) {
     s.tracking_rms_rad = std::sqrt(tracking_sum_squares_ / static_cast<double>(ticks_));
     s.tip_tracking_rms_m = std::sqrt(tip_sum_squares_ / static_cast<double>(ticks_));
+    const auto rms = [](double sum, long n) {
+      return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+    };
+    s.free_tracking_rms_rad = rms(free_sum_squares_, free_ticks_);
+    s.contact_tracking_rms_rad = rms(contact_sum_squares_, contact_ticks_);
+    s.free_tip_rms_m = rms(free_tip_sum_squares_, free_ticks_);
+    s.contact_tip_rms_m = rms(contact_tip_sum_squares_, contact_ticks_);
+    s.moment_rms_error_Nm = rms(moment_error_sum_squares_, ticks_);
+    s.axial_rms_error_N = rms(axial_error_sum_squares_, ticks_);
   }
+  if (s.window_ticks > 0) {
+    const double n = static_cast<double>(s.window_ticks);
+    s.window_force_mean_N = window_sum_ / n;
+    s.window_force_std_N = std::sqrt(
+        std::max(0.0, window_sum_squares_ / n - s.window_force_mean_N * s.window_force_mean_N));
+  }
+  s.passivity_dissipated_J = master_port_.dissipated_J() + slave_port_.dissipated_J();
+  s.master_observer_min_J = master_port_.min_observer_J();
+  s.slave_observer_min_J = slave_port_.min_observer_J();
   return s;
 }
 
@@ -232,6 +543,51 @@ void TeleopController::Summarize(SummaryWriter& out) const {
   out.Number("singularity_margin_min_rad", t.singularity_margin_min_rad);
   out.Number("singularity_margin_min_deg", t.singularity_margin_min_rad * kDeg);
   out.Integer("tissue_contact_ticks", t.tissue_contact_ticks);
+  out.Number("free_tracking_rms_deg", t.free_tracking_rms_rad * kDeg);
+  out.Number("contact_tracking_rms_deg", t.contact_tracking_rms_rad * kDeg);
+  out.Number("free_tip_rms_m", t.free_tip_rms_m);
+  out.Number("contact_tip_rms_m", t.contact_tip_rms_m);
+  out.Integer("fault_ticks", t.fault_ticks);
+  out.Number("fault_time_s", t.fault_time_s);
+  out.Number("delay_s", options_.haptics.delay_s);
+  if (motors_) {
+    const auto percent = [](double error, double peak) {
+      return peak > 0.0 ? 100.0 * error / peak : 0.0;
+    };
+    out.BeginObject("force_feedback");
+    out.Number("scale", options_.haptics.feedback_scale);
+    out.Number("environment_moment_peak_Nm", t.environment_moment_peak_Nm);
+    out.Number("moment_rms_error_Nm", t.moment_rms_error_Nm);
+    out.Number("moment_rms_error_percent_of_peak",
+               percent(t.moment_rms_error_Nm, t.environment_moment_peak_Nm));
+    out.Number("environment_axial_peak_N", t.environment_axial_peak_N);
+    out.Number("axial_rms_error_N", t.axial_rms_error_N);
+    out.Number("axial_rms_error_percent_of_peak",
+               percent(t.axial_rms_error_N, t.environment_axial_peak_N));
+    out.Integer("saturated_ticks", t.feedback_saturated_ticks);
+    out.Integer("passivity_controller", options_.haptics.passivity);
+    out.Number("passivity_dissipated_J", t.passivity_dissipated_J);
+    out.Number("master_observer_min_J", t.master_observer_min_J);
+    out.Number("slave_observer_min_J", t.slave_observer_min_J);
+    out.Integer("master_pc_ticks", t.master_pc_ticks);
+    out.Integer("slave_pc_ticks", t.slave_pc_ticks);
+    out.EndObject();
+  }
+  if (options_.haptics.has_stability_window()) {
+    const double oscillation_percent =
+        std::abs(t.window_force_mean_N) > 0.0
+            ? 100.0 * t.window_force_std_N / std::abs(t.window_force_mean_N)
+            : 100.0;
+    out.BeginObject("stability");
+    out.Number("window_start_s", options_.haptics.stability_window_s.first);
+    out.Number("window_end_s", options_.haptics.stability_window_s.second);
+    out.Number("force_mean_N", t.window_force_mean_N);
+    out.Number("force_std_N", t.window_force_std_N);
+    out.Number("oscillation_percent", oscillation_percent);
+    out.Integer("contact_lost_ticks", t.window_contact_lost_ticks);
+    out.Integer("stable", oscillation_percent < 10.0 && t.window_contact_lost_ticks == 0);
+    out.EndObject();
+  }
   out.EndObject();
 }
 

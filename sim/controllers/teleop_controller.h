@@ -9,20 +9,56 @@
 // grip_scale, grip_offset_deg, registration {psi_deg, theta_deg, phi_deg} (the master's
 // base in the slave's), max_joint_speed_rad_s, max_insertion_speed_m_s,
 // max_grip_speed_rad_s, singularity_margin_deg, clutch_s ([start, end] intervals, s),
-// start_insertion_m (the slave's insertion at t = 0).
+// start_insertion_m (the slave's insertion at t = 0); the haptic side (README, "Haptic
+// tele-operation"): force_feedback {source: sensor | servo_estimate | contact, scale},
+// delay_s (one way, 0-0.1 s), passivity {enabled, max_damping}, follow_error_deg;
+// command_filter_hz, stability_window_s [start, end].
 #pragma once
 
+#include <limits>
+#include <memory>
 #include <utility>
 #include <vector>
 
 #include "sim/controller.h"
 #include "sim/master_binding.h"
+#include "sim/master_statics.h"
 #include "sim/slave_binding.h"
 #include "src/fkm/fkm_solver.h"
 #include "src/slave/slave_kinematics.h"
+#include "src/teleop/delay_line.h"
+#include "src/teleop/passivity.h"
 #include "src/teleop/teleop_mapping.h"
 
 namespace spmtwin::sim {
+
+// Where the force fed back to the master comes from (sim/slave_forces.h).
+enum class FeedbackSource { kSensor, kServoEstimate, kContact };
+
+// The haptic side of the chain.
+struct HapticOptions {
+  // The environment's moment about the RCM and its force along the instrument, mapped into
+  // the master (the registration's and the motion scaling's transpose, times `scale`: 1
+  // renders what the slave feels, power for power) and turned into motor torques through
+  // J^T (J = A^-1 B, paper eqs. 10-13), saturated at the motors' limits.
+  bool force_feedback = false;
+  FeedbackSource source = FeedbackSource::kSensor;
+  double feedback_scale = 1.0;
+  double delay_s = 0.0;  // one-way communication delay, both ways (s)
+  // The passivity controllers at both ports (src/teleop/passivity.h); the observers always run.
+  bool passivity = false;
+  double passivity_max_damping = 50.0;     // alpha at the master: N m s/rad (and N s/m)
+  double passivity_max_admittance = 50.0;  // beta at the slave: rad/(N m s) (and m/(N s))
+  double passivity_margin_J = 1e-3;        // the controllers act beyond this excess (J)
+  // Follow-error fault: the instrument farther than this from its command puts the chain
+  // in a fault (the slave holds, the feedback stops) until the end of the run.
+  double follow_error_tolerance_rad = std::numeric_limits<double>::infinity();
+  // The stability verdict's window (s): the hand holds still pressing the tissue; the
+  // contact force must stay within 10 % of its mean (std) and the contact never be lost.
+  // Empty: no verdict.
+  std::pair<double, double> stability_window_s{0.0, 0.0};
+  bool has_stability_window() const { return stability_window_s.second > stability_window_s.first; }
+};
 
 struct TeleopOptions {
   kin::FkmMethod method = kin::FkmMethod::kSerial;  // the paper's choice
@@ -32,6 +68,12 @@ struct TeleopOptions {
   double singularity_margin_rad = 5.0 * kin::kDegToRad;
   std::vector<std::pair<double, double>> clutch_s;  // pressed intervals [start, end) (s)
   double start_insertion_m = 0.05;                  // the slave's insertion at t = 0
+  // A first-order low-pass on the master's pose (orientation, slider, trigger) before it is
+  // sent, cut-off in Hz (0: off). Realistic sensors make the forward model's orientation
+  // jitter by their noise from tick to tick; unfiltered, the slave's servos (with their
+  // velocity feed-forward) shake the instrument with it.
+  double command_filter_hz = 0.0;
+  HapticOptions haptics;
   bool ClutchPressed(double t) const;
 };
 
@@ -48,6 +90,19 @@ struct TeleopTick {
   kin::SlaveCommand command;      // joints sent to the slave, with the safety flags
   kin::SlavePose commanded;       // the command's instrument pose (forward model of the slave)
   double command_step_rad = 0.0;  // rotation of the commanded instrument since the last tick
+  bool fault = false;             // the follow-error fault (latched)
+  double follow_error_rad = 0.0;  // instrument vs its last command, at this tick
+  // The feedback rendered on the master (after the passivity controller and saturation).
+  Eigen::Vector3d feedback_moment_M_Nm = Eigen::Vector3d::Zero();  // asked of the motors
+  Eigen::Vector3d motor_torques_Nm = Eigen::Vector3d::Zero();
+  double slider_force_N = 0.0;
+  bool feedback_saturated = false;
+  kin::PassivityStep master_port, slave_port;  // the passivity controllers at this tick
+  // The rendered wrench scaled back to the slave (S frame), and the environment's now.
+  Eigen::Vector3d rendered_moment_S_Nm = Eigen::Vector3d::Zero();
+  double rendered_axial_N = 0.0;
+  Eigen::Vector3d environment_moment_S_Nm = Eigen::Vector3d::Zero();
+  double environment_axial_N = 0.0;
 };
 
 // The run's tele-operation figures.
@@ -62,6 +117,21 @@ struct TeleopSummary {
   double singularity_margin_min_rad = 0.0;
   double tip_tracking_rms_m = 0.0;  // commanded vs simulated tool tip
   long tissue_contact_ticks = 0;
+  // Split by contact (the instrument touching the tissue or not).
+  double free_tracking_rms_rad = 0.0, contact_tracking_rms_rad = 0.0;
+  double free_tip_rms_m = 0.0, contact_tip_rms_m = 0.0;
+  long fault_ticks = 0;
+  double fault_time_s = -1.0;  // when the fault was raised (-1: never)
+  // Force feedback: the rendered wrench (scaled back) against the environment's.
+  double environment_moment_peak_Nm = 0.0, moment_rms_error_Nm = 0.0;
+  double environment_axial_peak_N = 0.0, axial_rms_error_N = 0.0;
+  long feedback_saturated_ticks = 0;
+  double passivity_dissipated_J = 0.0;                             // by both controllers
+  double master_observer_min_J = 0.0, slave_observer_min_J = 0.0;  // < 0: the channel was active
+  long master_pc_ticks = 0, slave_pc_ticks = 0;                    // ticks a controller acted
+  // Over the stability window: the environment's axial force and the ticks without contact.
+  double window_force_mean_N = 0.0, window_force_std_N = 0.0;
+  long window_ticks = 0, window_contact_lost_ticks = 0;
 };
 
 class TeleopController : public Controller {
@@ -70,9 +140,11 @@ class TeleopController : public Controller {
   // `*joint_readings` (updated before every tick), at `control_rate_hz`. Puts the slave at
   // its start joints in `data` (then mj_forward). Throws MujocoError when the model lacks a
   // part of either robot.
+  // With force feedback the model needs the master's motors (and `slave_forces`, the
+  // readings of the slave's force sensing); throws MujocoError naming what is missing.
   TeleopController(const kin::MasterGeometry& master, const mjModel* model, mjData* data,
                    const kin::MasterJointAngles* joint_readings, double control_rate_hz,
-                   TeleopOptions options);
+                   TeleopOptions options, const SlaveForceReadings* slave_forces = nullptr);
 
   void Update(const ControlTick& tick, ActuatorCommands& commands) override;
   void Record(const ControlTick& tick, LogRow& row) override;
@@ -95,6 +167,46 @@ class TeleopController : public Controller {
   double previous_time_s_ = 0.0;
   kin::SlaveJoints previous_command_;
   TeleopTick last_;
+  // The master's state as sent to the slave, and the slave's wrench as sent back.
+  struct MasterSample {
+    bool valid = false;  // the forward model answered
+    bool clutched = false;
+    kin::MasterCommand command;
+    double in_J = 0.0;  // the master port's IN energy
+  };
+  struct SlaveSample {
+    Eigen::Vector3d moment_S_Nm = Eigen::Vector3d::Zero();
+    double axial_N = 0.0;  // along the instrument, + into the patient
+    double in_J = 0.0;     // the slave port's IN energy
+  };
+  // The slave's passivity controller on the motion about to be sent (the target, unchanged
+  // when the port is passive).
+  kin::SlavePose SlavePassivity(const kin::SlavePose& previous, const kin::SlavePose& target,
+                                const MasterSample& arrived, TeleopTick& now);
+  Eigen::Vector4d SlaveFlow(const kin::SlavePose& from, const kin::SlavePose& to) const;
+  // The environment's effort on the instrument from the feedback's source: its moment about
+  // the RCM and its force along the instrument axis of `pose`.
+  Eigen::Vector4d MeasuredEffort(const kin::SlavePose& pose) const;
+  void RenderFeedback(const ControlTick& tick, const kin::FkmResult& fkm, bool master_clutched,
+                      ActuatorCommands& commands, TeleopTick& now);
+  kin::MasterGeometry geometry_;
+  double control_period_s_;
+  kin::DelayLine<MasterSample> to_slave_;
+  kin::DelayLine<SlaveSample> to_master_;
+  const SlaveForceReadings* slave_forces_;  // nullptr without force sensing
+  std::unique_ptr<MasterStatics> motors_;   // with force feedback
+  kin::PassivityPort master_port_, slave_port_;
+  bool fault_ = false;
+  bool have_previous_master_ = false;
+  bool have_filtered_ = false;
+  kin::MasterCommand filtered_;
+  Eigen::Matrix3d previous_R_0E_ = Eigen::Matrix3d::Identity();
+  double previous_slider_m_ = 0.0;
+  double moment_error_sum_squares_ = 0.0, axial_error_sum_squares_ = 0.0;
+  double free_sum_squares_ = 0.0, contact_sum_squares_ = 0.0, free_tip_sum_squares_ = 0.0,
+         contact_tip_sum_squares_ = 0.0;
+  long free_ticks_ = 0, contact_ticks_ = 0;
+  double window_sum_ = 0.0, window_sum_squares_ = 0.0;
   // Sums over the recorded ticks.
   TeleopSummary summary_;
   double tracking_sum_squares_ = 0.0, tip_sum_squares_ = 0.0;

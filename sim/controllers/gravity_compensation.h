@@ -1,0 +1,36 @@
+// The built-in controller `gravity_compensation`: the master's motors hold the platform,
+// the legs and the handle against gravity, from the model's own masses (MasterStatics), so
+// that the handle stays where the hand leaves it. It adds its efforts to the motors (other
+// controllers, e.g. teleop's force feedback, add theirs), saturated at the motors' limits.
+//
+// params: scale (default 1: the model's masses; 0.9 compensates 90 % of them, to study a
+// mass error).
+// Log: gravity_tau_1A_Nm, gravity_tau_1B_Nm, gravity_tau_1C_Nm, gravity_slider_N,
+// gravity_saturated. summary.json `gravity_compensation`: the largest effort of each kind and
+// the saturated ticks.
+#pragma once
+
+#include "sim/controller.h"
+#include "sim/master_statics.h"
+
+namespace spmtwin::sim {
+
+class GravityCompensation : public Controller {
+ public:
+  GravityCompensation(const mjModel* model, double scale) : statics_(model), scale_(scale) {}
+  void Update(const ControlTick& tick, ActuatorCommands& commands) override;
+  void Record(const ControlTick& tick, LogRow& row) override;
+  void Summarize(SummaryWriter& summary) const override;
+
+ private:
+  MasterStatics statics_;
+  double scale_;
+  MasterEfforts last_;
+  bool saturated_ = false;
+  double max_torque_Nm_ = 0.0, max_slider_N_ = 0.0;
+  long saturated_ticks_ = 0;
+};
+
+extern const ControllerPlugin kGravityCompensationPlugin;
+
+}  // namespace spmtwin::sim

@@ -1,0 +1,40 @@
+# Haptic palpation: the surgeon tilts the handle 8 deg, pushes the grip to press the
+# instrument ~1 cm into soft tissue (500 N/m), feels it through the master's motors, holds,
+# and lets go. The master's motors hold it against gravity and render the tissue's moment
+# about the RCM (through J^T) and its push along the instrument (the grip's slider motor);
+# realistic master sensors; the passivity controller on.
+name: haptic_palpation
+duration_s: 8
+physics_timestep_s: 0.0005
+control_rate_hz: 1000
+model: ../../models/teleop.xml
+tissue: {stiffness_N_per_m: 500, damping_Ns_per_m: 2}   # a soft organ
+hand:
+  kind: waypoints
+  waypoints:
+    - {time_s: 0.0, q: [1, 0, 0, 0]}
+    - {time_s: 1.0, q: [1, 0, 0, 0]}
+    - {time_s: 2.0, psi_deg: 0, theta_deg: 8, phi_deg: 0}
+    - {time_s: 8.0, psi_deg: 0, theta_deg: 8, phi_deg: 0}
+  slider_m: [[0, 0], [2.0, 0], [4.0, 0.016], [5.5, 0.016], [7.0, 0]]   # press, hold, release
+  trigger_rad: [[0, 0], [8, 0]]
+sensors: {preset: realistic, seed: 1}
+controllers:
+  - builtin: gravity_compensation   # the handle stays where the hand leaves it
+  - builtin: teleop
+    params:
+      method: classic   # base encoders only: serial reads the 12-bit passive encoders, whose
+                        # noise makes the instrument chatter on the tissue (46 % force
+                        # oscillation against 0.2 %, README "Haptic tele-operation")
+      insertion_scale: 2.5          # 2 cm of grip travel: 5 cm of insertion
+      start_insertion_m: 0.08       # the jaws 3.4 cm above the tissue
+      force_feedback: {source: sensor, scale: 1.0}   # 1: the slave's wrench, power for power
+      delay_s: 0.0
+      passivity: {enabled: true}
+      follow_error_deg: 10
+      stability_window_s: [[4.3, 5.5]]   # the hand holds still, pressing: the verdict
+      command_filter_hz: 20         # the realistic sensors' noise kept off the slave
+snapshots:
+  times_s: [4.5]
+  cameras: [instrument]
+output: out/haptic_palpation

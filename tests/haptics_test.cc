@@ -1,0 +1,180 @@
+// The haptic chain: the communication delay, the passivity observers and controllers, the
+// palpation scenario's figures against the issue's targets, gravity compensation hands off
+// in the twin, and bad haptic input refused.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "io/csv_table.h"
+#include "io/input_error.h"
+#include "sim/runner/scenario_runner.h"
+#include "src/teleop/delay_line.h"
+#include "src/teleop/passivity.h"
+#include "tests/mujoco_fixture.h"
+#include "tests/test_support.h"
+
+namespace spmtwin::sim {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kScenarios = std::string(SPMTWIN_SOURCE_DIR) + "/sim/scenarios/";
+const std::string kTeleopModel = std::string(SPMTWIN_SOURCE_DIR) + "/models/teleop.xml";
+
+TEST(DelayLine, DeliversEachValueExactlyTheDelayLater) {
+  kin::DelayLine<int> line(0.005);
+  for (int tick = 0; tick < 20; ++tick) {
+    line.Push(tick * 0.001, tick);
+    // Before anything arrives the receiver holds the first value.
+    EXPECT_EQ(line.Received(tick * 0.001), std::max(0, tick - 5)) << "tick " << tick;
+  }
+  kin::DelayLine<int> none(0.0);
+  none.Push(0.0, 7);
+  EXPECT_EQ(none.Received(0.0), 7);
+  EXPECT_THROW(kin::DelayLine<int>(-1.0), std::invalid_argument);
+  EXPECT_THROW(none.Push(-1.0, 1), std::invalid_argument);
+}
+
+// A channel that gives energy out with nothing put in at the other side: the observer goes
+// negative; with the controller it stays within the margin, and the effort's work is
+// damped away.
+TEST(PassivityPort, TheControllerKeepsTheMasterPortWithinItsBudget) {
+  const Eigen::Vector4d effort(0.0, 0.0, 0.0, 2.0);  // pushes the slider along its motion
+  const Eigen::Vector4d flow(0.0, 0.0, 0.0, 0.05);
+  const double dt = 0.001;
+  kin::PassivityPort observer(kin::PassivityPort::Side::kMaster, false, 1e3);
+  kin::PassivityPort controlled(kin::PassivityPort::Side::kMaster, true, 1e3, 1e-4);
+  for (int tick = 0; tick < 1000; ++tick) {
+    observer.Account(effort, flow, 0.0, dt);
+    const kin::PassivityStep step = controlled.Step(effort, flow, 0.0, dt);
+    controlled.Account(step.value, flow, 0.0, dt);
+  }
+  EXPECT_NEAR(observer.min_observer_J(), -2.0 * 0.05 * 1.0, 1e-9);  // 0.1 J given out
+  EXPECT_GE(controlled.min_observer_J(), -1e-4 - 1e-12);
+  EXPECT_GT(controlled.dissipated_J(), 0.09);
+  // Energy put in at the other side is a budget the port may give out.
+  kin::PassivityPort budgeted(kin::PassivityPort::Side::kMaster, true, 1e3);
+  const kin::PassivityStep step = budgeted.Step(effort, flow, 1.0, dt);
+  EXPECT_EQ(step.gain, 0.0);
+  EXPECT_EQ(step.value, effort);
+}
+
+TEST(PassivityPort, TheSlaveControllerSlowsTheMotionTheChannelCannotPayFor) {
+  // The environment pushes back (-2 N) while the slave is sent into it (+0.05 m/s): energy
+  // out of the channel at the slave, nothing in at the master.
+  const Eigen::Vector4d effort(0.0, 0.0, 0.0, -2.0), flow(0.0, 0.0, 0.0, 0.05);
+  kin::PassivityPort port(kin::PassivityPort::Side::kSlave, true, 1e3);
+  const kin::PassivityStep step = port.Step(effort, flow, 0.0, 0.001);
+  EXPECT_GT(step.gain, 0.0);
+  EXPECT_NEAR(step.value(3), 0.0, 1e-12);  // exactly the motion that costs nothing
+}
+
+class Haptics : public testing::MujocoTest {};
+
+TEST_F(Haptics, PalpationMeetsTheTrackingAndRenderingTargets) {
+  const fs::path dir = testing::FreshTestDir();
+  io::Scenario scenario = LoadScenario(kScenarios + "haptic_palpation.yaml");
+  scenario.snapshots.times_s.clear();
+  const RunSummary summary = RunScenario(scenario, (dir / "out").string(), nullptr);
+  ASSERT_EQ(summary.status, RunStatus::kOk) << summary.message;
+  const nlohmann::ordered_json& t = summary.json["teleop"];
+  // Free-space tracking with realistic sensors (issue 11's targets).
+  EXPECT_LE(t["free_tip_rms_m"].get<double>(), 0.3e-3);
+  EXPECT_LE(t["free_tracking_rms_deg"].get<double>(), 0.1);
+  EXPECT_GT(t["tissue_contact_ticks"].get<long>(), 1000);  // it did press the tissue
+  // The rendered wrench, scaled back, against the environment's: within 10 % of the peak.
+  const nlohmann::ordered_json& f = t["force_feedback"];
+  EXPECT_GT(f["environment_axial_peak_N"].get<double>(), 1.0);
+  EXPECT_LE(f["axial_rms_error_percent_of_peak"].get<double>(), 10.0);
+  EXPECT_LE(f["moment_rms_error_percent_of_peak"].get<double>(), 10.0);
+  EXPECT_EQ(t["stability"]["stable"], 1);
+  // The slave's two force measurements against the contact force.
+  EXPECT_LE(summary.json["slave_forces"]["ft_sensor_rms_error_percent_of_peak"].get<double>(),
+            10.0);
+}
+
+TEST_F(Haptics, TheGravityCompensatedMasterStaysWhereTheHandLeavesIt) {
+  const fs::path dir = testing::FreshTestDir();
+  const auto drift_deg = [&](bool compensated) {
+    std::ofstream(dir / "off.yaml")
+        << "duration_s: 6\nmodel: " << kTeleopModel << "\n"
+        << "hand: {kind: waypoints, release_s: 1.0, waypoints: [{time_s: 0, psi_deg: 30, "
+           "theta_deg: 20, phi_deg: 10}]}\n"
+        << "controllers:\n"
+        << (compensated ? "  - builtin: gravity_compensation\n" : "")
+        << "  - {builtin: fkm_monitor, params: {methods: [classic]}}\n"
+        << "log_solve_time: false\n";
+    const io::Scenario scenario = LoadScenario((dir / "off.yaml").string());
+    const RunSummary summary =
+        RunScenario(scenario, (dir / (compensated ? "on" : "off")).string(), nullptr);
+    EXPECT_EQ(summary.status, RunStatus::kOk) << summary.message;
+    // The platform's turn from the release (t = 1 s) to the end, from the log's ground truth.
+    std::ifstream in(dir / (compensated ? "on" : "off") / "log.csv");
+    io::CsvReader csv(in, "log.csv");
+    const int t = csv.RequireColumn("time_s"), w = csv.RequireColumn("gt_qw"),
+              x = csv.RequireColumn("gt_qx"), y = csv.RequireColumn("gt_qy"),
+              z = csv.RequireColumn("gt_qz");
+    Eigen::Quaterniond at_release = Eigen::Quaterniond::Identity(), last = at_release;
+    bool released = false;
+    while (csv.Next()) {
+      last = Eigen::Quaterniond(csv.Number(w), csv.Number(x), csv.Number(y), csv.Number(z));
+      if (!released && csv.Number(t) >= 1.0) {
+        at_release = last;
+        released = true;
+      }
+    }
+    EXPECT_TRUE(released);
+    return at_release.angularDistance(last) * 180.0 / M_PI;
+  };
+  const double held = drift_deg(true), fallen = drift_deg(false);
+  EXPECT_LE(held, 0.1) << "hands off for 5 s";
+  EXPECT_GT(fallen, 1.0) << "without compensation the handle falls (the test can tell)";
+  std::printf("hands off 5 s in the twin: %.2e deg with gravity compensation, %.1f deg without\n",
+              held, fallen);
+}
+
+TEST_F(Haptics, BadHapticInputIsRefusedNamingTheKey) {
+  const fs::path dir = testing::FreshTestDir();
+  const auto error_of = [&](const std::string& model, const std::string& extra,
+                            const std::string& teleop) {
+    std::ofstream(dir / "bad.yaml")
+        << "duration_s: 1\nmodel: " << model << "\nhand: {kind: random, seed: 1, segment_s: 1}\n"
+        << extra << "controllers: [{builtin: teleop, params: " << teleop << "}]\n";
+    try {
+      const io::Scenario scenario = LoadScenario((dir / "bad.yaml").string());
+      RunScenario(scenario, (dir / "out").string(), nullptr);
+      return std::string();
+    } catch (const io::InputError& error) {
+      return std::string(error.what());
+    }
+  };
+  const std::string master_only = std::string(SPMTWIN_SOURCE_DIR) + "/models/master.xml";
+  const struct {
+    std::string model, extra, teleop, expected;
+  } cases[] = {
+      {kTeleopModel, "tissue: {stiffness_N_per_m: -5}\n", "{}",
+       "tissue.stiffness_N_per_m: must be"},
+      {kTeleopModel, "tissue: {stiffness_N_per_m: .nan}\n", "{}", "tissue.stiffness_N_per_m"},
+      {kTeleopModel, "tissue: {damping_Ns_per_m: -1}\n", "{}", "tissue.damping_Ns_per_m"},
+      {master_only, "tissue: {stiffness_N_per_m: 500}\n", "{}", "the model has no tissue"},
+      {kTeleopModel, "", "{delay_s: -0.01}", "delay_s: must be in [0, 1] s"},
+      {kTeleopModel, "", "{delay_s: .inf}", "delay_s"},
+      {kTeleopModel, "", "{force_feedback: {source: magic}}", "force_feedback.source: unknown"},
+      {kTeleopModel, "", "{force_feedback: {scale: -1}}", "force_feedback.scale"},
+      {kTeleopModel, "", "{passivity: {max_damping: 0}}", "passivity.max_damping"},
+      {kTeleopModel, "", "{follow_error_deg: -2}", "follow_error_deg: must be positive"},
+      {kTeleopModel, "", "{stability_window_s: [[2, 1]]}", "stability_window_s"},
+      {kTeleopModel, "", "{command_filter_hz: -3}", "command_filter_hz"},
+  };
+  for (const auto& c : cases) {
+    const std::string error = error_of(c.model, c.extra, c.teleop);
+    EXPECT_NE(error.find(c.expected), std::string::npos)
+        << "expected '" << c.expected << "' in '" << error << "'";
+  }
+}
+
+}  // namespace
+}  // namespace spmtwin::sim
