@@ -315,23 +315,30 @@ void TeleopController::RenderFeedback(const ControlTick& tick, const kin::FkmRes
   const double scale = options_.haptics.feedback_scale;
   const bool valid = kin::HasValue(fkm.status);
   const double slider_m = master_binding_.Slider(tick.data);
-  // The handle's velocity, from the forward model's orientations and the slider's sensor
-  // (what the device itself knows).
+  const kin::MasterJacobian jacobian =
+      valid ? kin::ComputeJacobian(geometry_, fkm.R_0E, kin::BaseAnglesOf(*joint_readings_))
+            : kin::MasterJacobian{};
+  const bool have_jacobian = valid && kin::HasValue(jacobian.status) && jacobian.J.allFinite();
+  // The handle's velocity as the device knows it: omega = J thetadot from the base encoders
+  // (backward differences: no lag beyond the tick, and the encoders' fine resolution), the
+  // slider's rate from its sensor. The power the observer books is then the motors' own.
   Eigen::Vector4d velocity = Eigen::Vector4d::Zero();
   const double dt = control_period_s_;
-  // (The filtered pose when the command is filtered: its noise would be damping noise.)
-  const Eigen::Matrix3d& R_0E = filtered_.R_0E;
-  const double slider_now_m = slider_m;  // the slider's own sensor is exact
-  if (valid && have_previous_master_) {
-    const Eigen::AngleAxisd turn(R_0E * previous_R_0E_.transpose());
-    velocity.head<3>() = turn.angle() * turn.axis() / dt;
-    velocity(3) = (slider_now_m - previous_slider_m_) / dt;
+  const kin::BaseAngles base = kin::BaseAnglesOf(*joint_readings_);
+  const Eigen::Vector3d theta(base.theta1A, base.theta1B, base.theta1C);
+  if (have_jacobian && have_previous_master_) {
+    Eigen::Vector4d raw;
+    raw << jacobian.J * (theta - previous_base_) / dt, (slider_m - previous_slider_m_) / dt;
+    // The encoders' counts make the differences noisy; the observer rectifies noise into
+    // energy, so it sees the velocity through a 50 Hz low-pass (3 ms of lag).
+    constexpr double kVelocityFilterHz = 50.0;
+    const double a = 1.0 - std::exp(-2.0 * M_PI * kVelocityFilterHz * dt);
+    master_velocity_ += a * (raw - master_velocity_);
+    velocity = master_velocity_;
   }
-  if (valid) {
-    previous_R_0E_ = R_0E;
-    previous_slider_m_ = slider_now_m;
-    have_previous_master_ = true;
-  }
+  previous_base_ = theta;
+  previous_slider_m_ = slider_m;
+  have_previous_master_ = true;
   // Power for power through the motion mapping: omega_S = k R_SM omega_M, so m_M = k R_SM^T m_S;
   // insertion = s slider, so F_slider = s F_axial.
   Eigen::Vector4d effort = Eigen::Vector4d::Zero();
@@ -342,10 +349,7 @@ void TeleopController::RenderFeedback(const ControlTick& tick, const kin::FkmRes
   }
   now.master_port = master_port_.Step(effort, velocity, arrived.in_J, dt);
   effort = now.master_port.value;
-  const kin::MasterJacobian jacobian =
-      valid ? kin::ComputeJacobian(geometry_, fkm.R_0E, kin::BaseAnglesOf(*joint_readings_))
-            : kin::MasterJacobian{};
-  if (!valid || !kin::HasValue(jacobian.status) || !jacobian.J.allFinite()) {
+  if (!have_jacobian) {
     // No orientation or no Jacobian: nothing rendered.
     master_port_.Account(Eigen::Vector4d::Zero(), velocity, arrived.in_J, dt);
     return;

@@ -200,7 +200,8 @@ class TeleopController : public Controller {
   bool have_previous_master_ = false;
   bool have_filtered_ = false;
   kin::MasterCommand filtered_;
-  Eigen::Matrix3d previous_R_0E_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d previous_base_ = Eigen::Vector3d::Zero();    // theta1A, theta1B, theta1C
+  Eigen::Vector4d master_velocity_ = Eigen::Vector4d::Zero();  // filtered, for the observer
   double previous_slider_m_ = 0.0;
   double moment_error_sum_squares_ = 0.0, axial_error_sum_squares_ = 0.0;
   double free_sum_squares_ = 0.0, contact_sum_squares_ = 0.0, free_tip_sum_squares_ = 0.0,
