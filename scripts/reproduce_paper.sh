@@ -3,7 +3,7 @@
 # tables beside the paper's and the figures (Table 1: timing; Table 2 and Figures 10-11:
 # the pinned self-rotation experiment on the nominal device and on the paper_device preset,
 # Monte Carlo over seeds at three cuts in theta, the sensitivity and one-source tables;
-# Figure 7: dexterity maps; the accuracy regression). Takes ~10 minutes on 2 cores.
+# Figure 7: dexterity maps; the sweeps; haptics; the accuracy regression). Takes ~10 minutes on 2 cores.
 # Usage: scripts/reproduce_paper.sh [SEEDS]   (Monte Carlo seeds, default 20)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -44,6 +44,12 @@ $spmtwin sweep sweeps/teleop_control_rate.yaml --jobs "$(nproc)" --out "$report/
 $spmtwin merge "$report"/sweep_teleop/sweep_*_of_1.csv --out "$report/sweep_teleop.json" 2>/dev/null
 $python scripts/plot_sweep.py "$report/sweep_teleop.json" "$report/sweep_teleop_plots" \
   --figures teleop.tracking_rms_deg teleop.tip_tracking_rms_m > /dev/null
+
+echo "reproduce: haptics (palpation; the delay x stiffness x scale x passivity sweep)" >&2
+$spmtwin run sim/scenarios/haptic_palpation.yaml --out "$report/haptic_palpation" --quiet
+$python scripts/plot_haptics.py "$report/haptic_palpation/log.csv" "$report/haptic_palpation_forces.png" > /dev/null
+$spmtwin sweep sweeps/haptic_delay_sweep.yaml --jobs "$(nproc)" --out "$report/sweep_haptic" 2> "$report/sweep_haptic.log"
+$spmtwin merge "$report"/sweep_haptic/sweep_*_of_1.csv --out "$report/sweep_haptic.json" 2>> "$report/sweep_haptic.log"
 
 echo "reproduce: Figure 7 (dexterity)" >&2
 $spmtwin dexterity --out "$report/dexterity" 2> "$report/dexterity.log"

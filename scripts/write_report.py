@@ -68,6 +68,7 @@ def main(report):
 
     # Sweeps
     w(sweeps_text(report))
+    w(haptics_text(report))
 
     # Figures
     w("\n## Figures 10 and 11: orientation and error distributions\n")
@@ -313,6 +314,76 @@ def sweeps_text(report):
         for rate in sorted(rot, key=float):
             w(f"| {rate} | {rot[rate]} | {tip.get(rate, '')} |")
         w("\n![tracking vs control rate](sweep_teleop_plots/teleop.tracking_rms_deg__vs__control_rate_hz.png)\n")
+    return "\n".join(lines) + "\n"
+
+
+def haptics_text(report):
+    """Issue 11's figures: the palpation run against its targets, and the stability map."""
+    lines = []
+    w = lines.append
+    palpation_path = os.path.join(report, "haptic_palpation", "summary.json")
+    if not os.path.exists(palpation_path):
+        return ""
+    s = load(palpation_path)
+    t, f, forces = s["teleop"], s["teleop"]["force_feedback"], s["slave_forces"]
+    w("## Haptic tele-operation\n")
+    w("### Palpation (`sim/scenarios/haptic_palpation.yaml`)\n")
+    w("The hand tilts the handle 8 deg, pushes the grip to press the instrument into 500 N/m tissue, holds and "
+      "lets go; realistic master sensors, the classic forward model, the master gravity-compensated, the "
+      "slave's wrench rendered through J^T (scale 1: power for power), no delay, passivity controllers on.\n")
+    w("| figure | target | measured |")
+    w("| --- | --- | --- |")
+    w(f"| free-space tip tracking RMS | <= 0.3 mm | {t['free_tip_rms_m'] * 1e3:.3f} mm |")
+    w(f"| free-space orientation tracking RMS | <= 0.1 deg | {t['free_tracking_rms_deg']:.3f} deg |")
+    w(f"| in contact: tip, orientation | | {t['contact_tip_rms_m'] * 1e3:.3f} mm, {t['contact_tracking_rms_deg']:.3f} deg |")
+    w(f"| rendered vs environment axial force, RMS error | <= 10 % of peak | "
+      f"{f['axial_rms_error_percent_of_peak']:.2f} % (peak {f['environment_axial_peak_N']:.2f} N) |")
+    w(f"| rendered vs environment moment about the RCM, RMS error | <= 10 % of peak | "
+      f"{f['moment_rms_error_percent_of_peak']:.2f} % (peak {f['environment_moment_peak_Nm']:.3f} N m) |")
+    w(f"| F/T sensor vs contact force, RMS error | | {forces['ft_sensor_rms_error_percent_of_peak']:.2f} % of peak |")
+    w(f"| servo-effort estimate vs contact force, RMS error | | {forces['servo_estimate_rms_error_percent_of_peak']:.1f} % of peak |")
+    w(f"| energy the passivity controllers dissipated | | {f['passivity_dissipated_J'] * 1e3:.2f} mJ |")
+    w(f"| speed | >= 10x | {s['sim_seconds_per_wall_second']:.1f}x real time |\n")
+    w("![forces at slave and master](haptic_palpation_forces.png)\n")
+    sweep_path = os.path.join(report, "sweep_haptic.json")
+    if os.path.exists(sweep_path):
+        m = load(sweep_path)
+        w("### Stability against delay (`sweeps/haptic_delay_sweep.yaml`)\n")
+        w("The palpation over the one-way delay, the tissue's stiffness and the feedback scale, with the "
+          "passivity controllers (the time-delay power network, `src/teleop/passivity.h`) off and on. "
+          "Verdict: stable when the contact force during the hold (4.3-5.5 s) stays within 10 % of its mean "
+          "(std) and the contact is never lost; the cells give the force's oscillation (std / mean) and, "
+          "for the run without the controllers, the passivity observers' minimum (master / slave, mJ: "
+          "negative = the channel gave out energy it never received).\n")
+        cells = {}
+        for p in m["points"]:
+            k, fig = p["keys"], p["figures"]
+            key = (float(k["controllers[1].params.force_feedback.scale"]), float(k["tissue.stiffness_N_per_m"]),
+                   float(k["controllers[1].params.delay_s"]))
+            cells.setdefault(key, {})[k["controllers[1].params.passivity.enabled"]] = fig
+        w("| scale | stiffness (N/m) | delay (ms) | off: verdict | off: observers (mJ) | on: verdict |")
+        w("| --- | --- | --- | --- | --- | --- |")
+        first_unstable = {}
+        for key in sorted(cells):
+            off, on = cells[key].get("false"), cells[key].get("true")
+            if off is None or on is None:
+                continue
+            def verdict(fig):
+                stable = fig["teleop.stability.stable"]["mean"] >= 0.5
+                osc = fig["teleop.stability.oscillation_percent"]["mean"]
+                return ("stable" if stable else "**unstable**") + f" ({osc:.1f} %)"
+            obs = (f"{off['teleop.force_feedback.master_observer_min_J']['mean'] * 1e3:.1f} / "
+                   f"{off['teleop.force_feedback.slave_observer_min_J']['mean'] * 1e3:.1f}")
+            w(f"| {key[0]:g} | {key[1]:g} | {key[2] * 1e3:g} | {verdict(off)} | {obs} | {verdict(on)} |")
+            if off["teleop.stability.stable"]["mean"] < 0.5:
+                first_unstable.setdefault((key[0], key[1]), key[2])
+        w("")
+        for (scale, k), delay in sorted(first_unstable.items()):
+            w(f"- scale {scale:g}, {k:g} N/m: without the controllers the first unstable delay is {delay * 1e3:g} ms.")
+        on_2000_50 = [cells[key]["true"]["teleop.stability.stable"]["mean"] >= 0.5
+                      for key in cells if key[1] == 2000 and key[2] == 0.05 and "true" in cells[key]]
+        w(f"- 2000 N/m at 50 ms with the controllers on: stable at "
+          f"{sum(on_2000_50)} of {len(on_2000_50)} feedback scales.\n")
     return "\n".join(lines) + "\n"
 
 
