@@ -136,6 +136,52 @@ TEST_F(Haptics, TheGravityCompensatedMasterStaysWhereTheHandLeavesIt) {
               held, fallen);
 }
 
+// dVRK's behaviours: the motors hold the handle's orientation through a clutch (here the
+// hand lets go as the clutch goes down and nothing compensates gravity: without the hold
+// the handle falls), the alignment check refuses to engage a misaligned handle, and the
+// insertion floor.
+TEST_F(Haptics, ClutchHoldAlignmentAndInsertionFloor) {
+  const fs::path dir = testing::FreshTestDir();
+  const auto run = [&](const std::string& hand, const std::string& teleop) {
+    std::ofstream(dir / "dvrk.yaml")
+        << "duration_s: 2\nmodel: " << kTeleopModel << "\nhand: " << hand << "\n"
+        << "controllers: [{builtin: teleop, params: " << teleop << "}]\nlog_solve_time: false\n";
+    const io::Scenario scenario = LoadScenario((dir / "dvrk.yaml").string());
+    const RunSummary summary = RunScenario(scenario, (dir / "out").string(), nullptr);
+    EXPECT_EQ(summary.status, RunStatus::kOk) << summary.message;
+    fs::remove_all(dir / "out");
+    return summary.json["teleop"];
+  };
+  const std::string tilted =
+      "{kind: waypoints, release_s: 0.5, waypoints: [{time_s: 0, psi_deg: 30, theta_deg: 20, "
+      "phi_deg: 10}]}";
+  const std::string clutch = "method: classic, clutch_s: [[0.5, 1.5]]";
+  const double fallen =
+      run(tilted, "{" + clutch + "}")["clutch_offset_change_max_deg"].get<double>();
+  const double held =
+      run(tilted,
+          "{" + clutch + ", clutch_hold: {stiffness_Nm_per_rad: 2, damping_Nms_per_rad: 0.05}}")
+          ["clutch_offset_change_max_deg"]
+              .get<double>();
+  EXPECT_GT(fallen, 5.0);
+  EXPECT_LT(held, 0.2 * fallen);
+  std::printf(
+      "clutch 1 s, hand off, no gravity compensation: the handle-to-instrument offset "
+      "changes %.2f deg, %.2f deg with the motors holding it\n",
+      fallen, held);
+  // Alignment: a handle 20 deg off home is refused at 5 deg and accepted at 30 deg.
+  const std::string off_home =
+      "{kind: waypoints, waypoints: [{time_s: 0, psi_deg: 0, theta_deg: 20, phi_deg: 0}]}";
+  const nlohmann::ordered_json refused = run(off_home, "{method: classic, alignment_deg: 5}");
+  EXPECT_EQ(refused["engagements"], 0);
+  EXPECT_EQ(refused["alignment_refused_ticks"], 2000);
+  EXPECT_EQ(run(off_home, "{method: classic, alignment_deg: 30}")["engagements"], 1);
+  // Insertion floor: the slave starts at 5 cm; a 9 cm floor lifts every target.
+  const nlohmann::ordered_json floored =
+      run(off_home, "{method: classic, insertion_floor_m: 0.09, start_insertion_m: 0.05}");
+  EXPECT_GT(floored["insertion_floored_ticks"].get<long>(), 1900);
+}
+
 TEST_F(Haptics, BadHapticInputIsRefusedNamingTheKey) {
   const fs::path dir = testing::FreshTestDir();
   const auto error_of = [&](const std::string& model, const std::string& extra,
@@ -168,6 +214,10 @@ TEST_F(Haptics, BadHapticInputIsRefusedNamingTheKey) {
       {kTeleopModel, "", "{follow_error_deg: -2}", "follow_error_deg: must be positive"},
       {kTeleopModel, "", "{stability_window_s: [[2, 1]]}", "stability_window_s"},
       {kTeleopModel, "", "{command_filter_hz: -3}", "command_filter_hz"},
+      {kTeleopModel, "", "{alignment_deg: 0}", "alignment_deg: must be positive"},
+      {kTeleopModel, "", "{insertion_floor_m: -0.1}", "insertion_floor_m"},
+      {kTeleopModel, "", "{clutch_hold: {stiffness_Nm_per_rad: -1}}",
+       "clutch_hold.stiffness_Nm_per_rad"},
   };
   for (const auto& c : cases) {
     const std::string error = error_of(c.model, c.extra, c.teleop);

@@ -28,6 +28,14 @@ std::unique_ptr<Controller> CreateTeleop(const ControllerContext& context) {
   if (mj_name2id(context.model, mjOBJ_BODY, mjcf::names::kSlaveFirstLink) < 0) {
     context.params->Fail("", "the model has no slave (use models/teleop.xml)");
   }
+  if (options.haptics.clutch_hold_stiffness_Nm_per_rad > 0.0 && !options.haptics.force_feedback) {
+    try {
+      MasterStatics check(context.model);
+    } catch (const MujocoError& error) {
+      context.params->Fail("clutch_hold",
+                           std::string("the model lacks the master's motors: ") + error.what());
+    }
+  }
   if (options.haptics.force_feedback) {
     if (context.slave_forces == nullptr)
       context.params->Fail("force_feedback", "the model's slave has no force sensing");
@@ -118,6 +126,22 @@ TeleopOptions ParseTeleopParams(ControllerParams& p, double duration_s) {
     h.follow_error_tolerance_rad = p.Angle("follow_error", 0.0);
     if (!(h.follow_error_tolerance_rad > 0.0)) p.Fail("follow_error_deg", "must be positive");
   }
+  if (p.HasAngle("alignment")) {
+    h.alignment_tolerance_rad = p.Angle("alignment", 0.0);
+    if (!(h.alignment_tolerance_rad > 0.0)) p.Fail("alignment_deg", "must be positive");
+  }
+  if (p.Has("clutch_hold")) {
+    const std::unique_ptr<ControllerParams> c = p.Map("clutch_hold");
+    h.clutch_hold_stiffness_Nm_per_rad = c->Number("stiffness_Nm_per_rad", 2.0);
+    h.clutch_hold_damping_Nms_per_rad = c->Number("damping_Nms_per_rad", 0.05);
+    if (!(h.clutch_hold_stiffness_Nm_per_rad >= 0.0 && h.clutch_hold_stiffness_Nm_per_rad < 1e4))
+      c->Fail("stiffness_Nm_per_rad", "must be a non-negative number below 1e4");
+    if (!(h.clutch_hold_damping_Nms_per_rad >= 0.0 && h.clutch_hold_damping_Nms_per_rad < 1e3))
+      c->Fail("damping_Nms_per_rad", "must be a non-negative number below 1e3");
+  }
+  h.insertion_floor_m = p.Number("insertion_floor_m", 0.0);
+  if (!(h.insertion_floor_m >= 0.0 && h.insertion_floor_m < 0.2))
+    p.Fail("insertion_floor_m", "must be in [0, 0.2) m");
   if (p.Has("stability_window_s")) {
     const std::vector<std::vector<double>> window = p.NumberRows("stability_window_s", 2);
     if (window.size() != 1 || !(window[0][1] > window[0][0]) || window[0][0] < 0.0 ||
@@ -154,11 +178,12 @@ TeleopController::TeleopController(const kin::MasterGeometry& master, const mjMo
                    options_.haptics.passivity_max_damping, options_.haptics.passivity_margin_J),
       slave_port_(kin::PassivityPort::Side::kSlave, options_.haptics.passivity,
                   options_.haptics.passivity_max_admittance, options_.haptics.passivity_margin_J) {
-  if (options_.haptics.force_feedback) {
-    if (slave_forces_ == nullptr)
-      throw MujocoError("force feedback needs the slave's force sensing");
+  if (options_.haptics.force_feedback && slave_forces_ == nullptr)
+    throw MujocoError("force feedback needs the slave's force sensing");
+  if (options_.haptics.force_feedback || options_.haptics.clutch_hold_stiffness_Nm_per_rad > 0.0)
     motors_ = std::make_unique<MasterStatics>(model);
-  }
+  // The handle-to-instrument offset of the two home poses (the alignment check's reference).
+  R_ET_home_ = options_.mapping.R_SM.transpose() * slave_.Forward(slave_.home()).R_ST;
   limits_.max_joint_step_rad = options_.max_joint_speed_rad_s / control_rate_hz;
   limits_.max_insertion_step_m = options_.max_insertion_speed_m_s / control_rate_hz;
   limits_.max_grip_step_rad = options_.max_grip_speed_rad_s / control_rate_hz;
@@ -224,10 +249,37 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
     // The slave holds; the mapping re-engages on release.
   } else {
     if (!mapping_.engaged()) {
-      mapping_.Engage(arrived.command, previous_pose);
-      now.engaged_now = true;
+      const Eigen::Matrix3d expected = options_.mapping.R_SM * arrived.command.R_0E * R_ET_home_;
+      now.misalignment_rad = kin::RotationAngleBetween(expected, previous_pose.R_ST);
+      if (now.misalignment_rad > options_.haptics.alignment_tolerance_rad) {
+        now.alignment_refused = true;  // hold until the surgeon aligns the handle
+      } else {
+        mapping_.Engage(arrived.command, previous_pose);
+        now.engaged_now = true;
+        if (clutch_offset_pending_) {
+          const Eigen::Matrix3d offset =
+              previous_pose.R_ST.transpose() * options_.mapping.R_SM * arrived.command.R_0E;
+          summary_.clutch_offset_change_max_rad =
+              std::max(summary_.clutch_offset_change_max_rad,
+                       kin::RotationAngleBetween(offset, offset_at_press_));
+          clutch_offset_pending_ = false;
+        }
+      }
     }
-    target = mapping_.Map(arrived.command);
+    if (mapping_.engaged()) target = mapping_.Map(arrived.command);
+  }
+  // The press of the clutch: where the handle is (held there while pressed), and the
+  // handle-to-instrument offset then.
+  if (now.clutched && !clutch_was_pressed_ && arrived.valid) {
+    R_clutch_hold_ = arrived.command.R_0E;
+    offset_at_press_ =
+        previous_pose.R_ST.transpose() * options_.mapping.R_SM * arrived.command.R_0E;
+    clutch_offset_pending_ = true;
+  }
+  clutch_was_pressed_ = now.clutched;
+  if (target.insertion_m < options_.haptics.insertion_floor_m) {
+    target.insertion_m = options_.haptics.insertion_floor_m;
+    now.insertion_floored = true;
   }
   if ((now.clutched || now.fkm_hold || fault_) && mapping_.engaged())
     mapping_ = kin::TeleopMapping(options_.mapping);
@@ -310,7 +362,8 @@ kin::SlavePose TeleopController::SlavePassivity(const kin::SlavePose& previous,
 void TeleopController::RenderFeedback(const ControlTick& tick, const kin::FkmResult& fkm,
                                       bool master_clutched, ActuatorCommands& commands,
                                       TeleopTick& now) {
-  const SlaveSample& arrived = to_master_.Received(tick.time_s);
+  const SlaveSample arrived =
+      slave_forces_ != nullptr ? to_master_.Received(tick.time_s) : SlaveSample{};
   const kin::TeleopMappingParams& map = options_.mapping;
   const double scale = options_.haptics.feedback_scale;
   const bool valid = kin::HasValue(fkm.status);
@@ -343,9 +396,16 @@ void TeleopController::RenderFeedback(const ControlTick& tick, const kin::FkmRes
   // insertion = s slider, so F_slider = s F_axial.
   Eigen::Vector4d effort = Eigen::Vector4d::Zero();
   const bool render = valid && !master_clutched && !fault_ && mapping_.engaged();
-  if (render) {
+  if (render && options_.haptics.force_feedback) {
     effort.head<3>() = scale * map.rotation_scale * (map.R_SM.transpose() * arrived.moment_S_Nm);
     effort(3) = scale * map.insertion_scale * arrived.axial_N;
+  }
+  // While clutched, the motors hold the handle's orientation where the clutch went down.
+  const HapticOptions& h = options_.haptics;
+  if (valid && master_clutched && h.clutch_hold_stiffness_Nm_per_rad > 0.0) {
+    const Eigen::AngleAxisd error(R_clutch_hold_ * fkm.R_0E.transpose());
+    now.clutch_hold_moment_Nm = h.clutch_hold_stiffness_Nm_per_rad * error.angle() * error.axis() -
+                                h.clutch_hold_damping_Nms_per_rad * velocity.head<3>();
   }
   now.master_port = master_port_.Step(effort, velocity, arrived.in_J, dt);
   effort = now.master_port.value;
@@ -354,11 +414,13 @@ void TeleopController::RenderFeedback(const ControlTick& tick, const kin::FkmRes
     master_port_.Account(Eigen::Vector4d::Zero(), velocity, arrived.in_J, dt);
     return;
   }
-  Eigen::Vector3d torques = jacobian.J.transpose() * effort.head<3>();
+  Eigen::Vector3d torques = jacobian.J.transpose() * (effort.head<3>() + now.clutch_hold_moment_Nm);
   // Saturation keeps the direction: the whole torque vector is scaled into the limits.
   const double largest = torques.cwiseAbs().maxCoeff();
+  double kept = 1.0;  // the share of the asked torques the limits leave
   if (largest > motors_->motor_limit_Nm()) {
-    torques *= motors_->motor_limit_Nm() / largest;
+    kept = motors_->motor_limit_Nm() / largest;
+    torques *= kept;
     now.feedback_saturated = true;
   }
   double slider_force = effort(3);
@@ -374,11 +436,12 @@ void TeleopController::RenderFeedback(const ControlTick& tick, const kin::FkmRes
   now.slider_force_N = slider_force;
   // What the motors render on the handle, scaled back to the slave: m = J^-T tau.
   const Eigen::Vector3d rendered_M = jacobian.J.transpose().partialPivLu().solve(torques);
-  Eigen::Vector4d rendered;
-  rendered << rendered_M, slider_force;
+  Eigen::Vector4d rendered;  // the channel's part (the clutch's hold is local)
+  rendered << rendered_M - kept * now.clutch_hold_moment_Nm, slider_force;
   master_port_.Account(rendered, velocity, arrived.in_J, dt);
   if (scale > 0.0) {
-    now.rendered_moment_S_Nm = map.R_SM * rendered_M / (scale * map.rotation_scale);
+    now.rendered_moment_S_Nm =
+        map.R_SM * (rendered_M - kept * now.clutch_hold_moment_Nm) / (scale * map.rotation_scale);
     now.rendered_axial_N = slider_force / (scale * map.insertion_scale);
   }
 }
@@ -404,6 +467,8 @@ void TeleopController::Record(const ControlTick& tick, LogRow& row) {
     free_tip_sum_squares_ += (tip - tip_cmd).squaredNorm();
   }
   ts.fault_ticks += t.fault;
+  ts.alignment_refused_ticks += t.alignment_refused;
+  ts.insertion_floored_ticks += t.insertion_floored;
   const HapticOptions& h = options_.haptics;
   if (h.has_stability_window() && tick.time_s >= h.stability_window_s.first &&
       tick.time_s < h.stability_window_s.second) {
@@ -472,6 +537,8 @@ void TeleopController::Record(const ControlTick& tick, LogRow& row) {
   row.Number("command_step_rad", t.command_step_rad);
   row.Integer("tissue_contact", contact);
   row.Integer("fault", t.fault);
+  row.Integer("alignment_refused", t.alignment_refused);
+  row.Integer("insertion_floored", t.insertion_floored);
   row.Number("follow_error_rad", t.follow_error_rad);
   if (motors_) {
     row.Number("fb_mx_Nm", t.feedback_moment_M_Nm.x());  // asked of the motors, master frame
@@ -554,6 +621,9 @@ void TeleopController::Summarize(SummaryWriter& out) const {
   out.Integer("fault_ticks", t.fault_ticks);
   out.Number("fault_time_s", t.fault_time_s);
   out.Number("delay_s", options_.haptics.delay_s);
+  out.Integer("alignment_refused_ticks", t.alignment_refused_ticks);
+  out.Integer("insertion_floored_ticks", t.insertion_floored_ticks);
+  out.Number("clutch_offset_change_max_deg", t.clutch_offset_change_max_rad * kDeg);
   if (motors_) {
     const auto percent = [](double error, double peak) {
       return peak > 0.0 ? 100.0 * error / peak : 0.0;

@@ -12,7 +12,8 @@
 // start_insertion_m (the slave's insertion at t = 0); the haptic side (README, "Haptic
 // tele-operation"): force_feedback {source: sensor | servo_estimate | contact, scale},
 // delay_s (one way, 0-0.1 s), passivity {enabled, max_damping}, follow_error_deg;
-// command_filter_hz, stability_window_s [start, end].
+// command_filter_hz, stability_window_s [start, end]; dVRK's behaviours: alignment_deg,
+// clutch_hold {stiffness_Nm_per_rad, damping_Nms_per_rad}, insertion_floor_m.
 #pragma once
 
 #include <limits>
@@ -53,6 +54,17 @@ struct HapticOptions {
   // Follow-error fault: the instrument farther than this from its command puts the chain
   // in a fault (the slave holds, the feedback stops) until the end of the run.
   double follow_error_tolerance_rad = std::numeric_limits<double>::infinity();
+  // dVRK's behaviours. Engage only while the handle and the instrument agree in orientation
+  // within this tolerance: the instrument expected at R_SM R_0E R_ET, R_ET the handle-to-
+  // instrument offset of the two home poses. Infinity: relative mode (no check: whatever
+  // offset there is at engage is kept).
+  double alignment_tolerance_rad = std::numeric_limits<double>::infinity();
+  // While the clutch is pressed the master's motors hold the handle's orientation where it
+  // was when the clutch went down (a rotational spring and damper, N m/rad, N m s/rad);
+  // 0: off.
+  double clutch_hold_stiffness_Nm_per_rad = 0.0, clutch_hold_damping_Nms_per_rad = 0.0;
+  // The insertion never goes below this (m): the instrument stays out past the cannula.
+  double insertion_floor_m = 0.0;
   // The stability verdict's window (s): the hand holds still pressing the tissue; the
   // contact force must stay within 10 % of its mean (std) and the contact never be lost.
   // Empty: no verdict.
@@ -87,10 +99,14 @@ struct TeleopTick {
   bool engaged_now = false;  // (re-)engaged at this tick
   bool fkm_hold = false;     // the forward model failed: the last command held
   kin::SolveStatus fkm_status = kin::SolveStatus::kOk;
-  kin::SlaveCommand command;      // joints sent to the slave, with the safety flags
-  kin::SlavePose commanded;       // the command's instrument pose (forward model of the slave)
-  double command_step_rad = 0.0;  // rotation of the commanded instrument since the last tick
-  bool fault = false;             // the follow-error fault (latched)
+  kin::SlaveCommand command;       // joints sent to the slave, with the safety flags
+  kin::SlavePose commanded;        // the command's instrument pose (forward model of the slave)
+  double command_step_rad = 0.0;   // rotation of the commanded instrument since the last tick
+  bool fault = false;              // the follow-error fault (latched)
+  bool alignment_refused = false;  // an engage refused: handle and instrument misaligned
+  double misalignment_rad = 0.0;   // at the engage attempt
+  bool insertion_floored = false;  // the target's insertion was raised to the floor
+  Eigen::Vector3d clutch_hold_moment_Nm = Eigen::Vector3d::Zero();
   double follow_error_rad = 0.0;  // instrument vs its last command, at this tick
   // The feedback rendered on the master (after the passivity controller and saturation).
   Eigen::Vector3d feedback_moment_M_Nm = Eigen::Vector3d::Zero();  // asked of the motors
@@ -121,6 +137,10 @@ struct TeleopSummary {
   double free_tracking_rms_rad = 0.0, contact_tracking_rms_rad = 0.0;
   double free_tip_rms_m = 0.0, contact_tip_rms_m = 0.0;
   long fault_ticks = 0;
+  long alignment_refused_ticks = 0, insertion_floored_ticks = 0;
+  // How much the handle-to-instrument offset changed from the clutch's press to the
+  // re-engage (the largest over the clutches): 0 when the master held its orientation.
+  double clutch_offset_change_max_rad = 0.0;
   double fault_time_s = -1.0;  // when the fault was raised (-1: never)
   // Force feedback: the rendered wrench (scaled back) against the environment's.
   double environment_moment_peak_Nm = 0.0, moment_rms_error_Nm = 0.0;
@@ -191,6 +211,10 @@ class TeleopController : public Controller {
                       ActuatorCommands& commands, TeleopTick& now);
   kin::MasterGeometry geometry_;
   double control_period_s_;
+  Eigen::Matrix3d R_ET_home_ = Eigen::Matrix3d::Identity();  // handle to instrument at home
+  bool clutch_was_pressed_ = false, clutch_offset_pending_ = false;
+  Eigen::Matrix3d R_clutch_hold_ = Eigen::Matrix3d::Identity();    // the handle at the press
+  Eigen::Matrix3d offset_at_press_ = Eigen::Matrix3d::Identity();  // R_ST^T R_SM R_0E then
   kin::DelayLine<MasterSample> to_slave_;
   kin::DelayLine<SlaveSample> to_master_;
   const SlaveForceReadings* slave_forces_;  // nullptr without force sensing
