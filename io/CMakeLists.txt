@@ -16,6 +16,17 @@ add_library(spmtwin_io
   as_built_file.cc
   sweep_file.cc
   sweep_csv.cc
+  build_info.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/build_info_generated.cc
 )
 add_library(spmtwin::io ALIAS spmtwin_io)
+# The version, commit and compiler, written at every build (rewritten only when they change).
+add_custom_target(spmtwin_build_info
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/build_info_generated.cc
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/build_info_generated.cc -DVERSION=${PROJECT_VERSION}
+          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_build_info.cmake
+  COMMENT "spmtwin build info (version, commit, compiler)")
+add_dependencies(spmtwin_io spmtwin_build_info)
 target_link_libraries(spmtwin_io PUBLIC spmtwin::kin yaml-cpp fmt::fmt PRIVATE spmtwin_warnings)

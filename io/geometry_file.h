@@ -1,5 +1,5 @@
 // The master's geometry file (YAML, e.g. models/master_default.yaml): every parameter of
-// KINEMATICS.md, angles as `<name>_deg` or `<name>_rad`, lengths in metres.
+// docs/CONVENTIONS.md, angles as `<name>_deg` or `<name>_rad`, lengths in metres.
 #pragma once
 
 #include <string>

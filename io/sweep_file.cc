@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "io/build_info.h"
 #include "io/input_error.h"
 #include "io/yaml_fields.h"
 
@@ -88,16 +89,6 @@ std::string Text(const YAML::Node& value) {
   YAML::Emitter out;
   out << YAML::Flow << value;
   return out.c_str();
-}
-
-// FNV-1a, 64 bits, as 16 hex digits.
-std::string Digest(const std::string& text) {
-  std::uint64_t hash = 1469598103934665603ULL;
-  for (unsigned char c : text) {
-    hash ^= c;
-    hash *= 1099511628211ULL;
-  }
-  return fmt::format("{:016x}", hash);
 }
 
 std::string ReadWhole(const std::string& path) {
@@ -301,7 +292,7 @@ SweepSpec LoadSweepFile(const std::string& path, bool allow_large) {
     for (const std::string& t : point.text) identity += t + "\t";
     identity += "\n";
   }
-  sweep.id = Digest(identity);
+  sweep.id = Fnv1a64(identity);
   return sweep;
 }
 

@@ -1,5 +1,5 @@
-# The default special SPM master of KINEMATICS.md (Saafi et al. 2020 for the
-# architecture; the numbers are this project's design choice, see KINEMATICS.md).
+# The default special SPM master of docs/CONVENTIONS.md (Saafi et al. 2020 for the
+# architecture; the numbers are this project's design choice, see docs/CONVENTIONS.md).
 # Copy this file to study another device: `spmtwin fkm --geometry my_master.yaml ...`.
 # Every key is required. Angles: <name>_deg or <name>_rad. Lengths in metres.
 alpha_deg: 40         # legs B, C first link: angle(Z1k, Z2k)

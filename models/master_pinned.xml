@@ -1,6 +1,6 @@
 <!-- The special SPM master of Saafi et al. 2020 (leg A URU, legs B and C RRR), generated
      by `spmtwin model master` from the geometry the solvers use; do not edit by hand.
-     Frames: KINEMATICS.md, base frame 0 = world axes, centre of rotation at 0 0 0.3.
+     Frames: docs/CONVENTIONS.md, base frame 0 = world axes, centre of rotation at 0 0 0.3.
      Every hinge's qpos is its model angle (ref = home angle). The platform is a free body
      held by the three legs alone (its body frame is the ground truth); each leg is its own
      tree from the base, closed onto the platform by a weld of the leg's last body (the

@@ -3,7 +3,7 @@
 
 Each map shows 1/cond(J) over (psi, theta) at one phi: unreachable cells grey, cells where
 det A has the other sign than at home hatched (across a parallel singularity), and the
-workspace of KINEMATICS.md outlined (tilt <= 30 deg, |torsion| = |psi + phi| <= 50 deg).
+workspace of docs/CONVENTIONS.md outlined (tilt <= 30 deg, |torsion| = |psi + phi| <= 50 deg).
 
 Usage: plot_dexterity.py OUT.png CSV [CSV ...]
 """

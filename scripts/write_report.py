@@ -149,7 +149,7 @@ def table2_text(studies, pinned, device_run):
 
     w("### phi near theta = 0\n")
     w("phi is undefined at theta = 0 (the ZXZ angles psi and phi turn about the same axis there); near it an "
-      "orientation error e moves phi by up to e / sin(theta). KINEMATICS.md extracts phi = atan2(R20, R21) and "
+      "orientation error e moves phi by up to e / sin(theta). docs/CONVENTIONS.md extracts phi = atan2(R20, R21) and "
       "sets phi = 0 when hypot(R02, R12) < 1e-12, the convention used at cut 0 (every tick counted). The same "
       "Monte Carlo at three cuts on the true nutation:\n")
     w("| device, cut | classic mean | classic std | improved mean | improved std | serial mean | serial std |")

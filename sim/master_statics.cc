@@ -1,6 +1,7 @@
 #include "sim/master_statics.h"
 
 #include <algorithm>
+#include <string>
 
 #include <Eigen/QR>
 
@@ -17,6 +18,13 @@ MasterStatics::MasterStatics(const mjModel* m) {
     motors_[i] = RequireId(m, mjOBJ_ACTUATOR, names::Motor(joint));
   }
   slider_motor_ = RequireId(m, mjOBJ_ACTUATOR, names::kSliderMotor);
+  for (int actuator : {motors_[0], motors_[1], motors_[2], slider_motor_}) {
+    if (!m->actuator_ctrllimited[actuator] || !(m->actuator_ctrlrange[2 * actuator + 1] > 0.0))
+      throw MujocoError(std::string("the master's actuator '") +
+                        mj_id2name(m, mjOBJ_ACTUATOR, actuator) +
+                        "' has no limit (ctrllimited and a positive ctrlrange): the motors' "
+                        "saturation needs one");
+  }
   motor_limit_Nm_ = m->actuator_ctrlrange[2 * motors_[0] + 1];
   slider_limit_N_ = m->actuator_ctrlrange[2 * slider_motor_ + 1];
 

@@ -118,4 +118,9 @@ std::string WarningSummary(const mjData* d) {
   return summary;
 }
 
+std::string MujocoVersion() {
+  const int v = mj_version();  // 222 for 2.2.2
+  return fmt::format("{}.{}.{}", v / 100, (v / 10) % 10, v % 10);
+}
+
 }  // namespace spmtwin::sim

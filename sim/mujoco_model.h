@@ -30,6 +30,9 @@ class MujocoError : public std::runtime_error {
 ModelPtr LoadModelFile(const std::string& path);
 ModelPtr LoadModelString(const std::string& xml, const std::string& name = "<string>");
 
+// The MuJoCo library's version, e.g. "2.2.2" (mj_version() of the library loaded).
+std::string MujocoVersion();
+
 // Id of a named object; throws MujocoError when the model has none of that name.
 int RequireId(const mjModel* m, mjtObj type, const std::string& name);
 

@@ -21,6 +21,10 @@ class MasterSensorStage : public Controller {
   void Update(const ControlTick& tick, ActuatorCommands& commands) override;
   // summary.json: `sensors` (exact or modelled) and `calibration_fixture_error_rad`.
   void Summarize(SummaryWriter& summary) const override;
+  // log.csv: the readings the controllers got, under the column names `spmtwin fkm` reads
+  // (t1A, t2A, ..., t3C: model angles, rad), so `spmtwin fkm --in log.csv` replays the run's
+  // forward models; with a sensor model also each encoder's raw output (raw_t1A, ...).
+  void Record(const ControlTick& tick, LogRow& row) override;
 
   // The readings of the last tick (model angles, rad).
   const kin::MasterJointAngles& readings() const { return readings_; }

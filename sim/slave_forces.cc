@@ -30,6 +30,8 @@ SlaveForceSensing::SlaveForceSensing(const mjModel* m) {
   force_sensor_ = m->sensor_adr[RequireId(m, mjOBJ_SENSOR, names::kForceSensor)];
   torque_sensor_ = m->sensor_adr[RequireId(m, mjOBJ_SENSOR, names::kTorqueSensor)];
   tissue_joint_ = RequireId(m, mjOBJ_JOINT, names::kTissueJoint);
+  tissue_sensor_ =
+      m->sensor_adr[RequireId(m, mjOBJ_SENSOR, names::JointSensor(names::kTissueJoint))];
   for (std::size_t i = 0; i < dof_.size(); ++i)
     dof_[i] = m->jnt_dofadr[RequireId(m, mjOBJ_JOINT, names::kSlaveJoints[i])];
   wrist_mass_kg_ = m->body_subtreemass[wrist_body_];
@@ -46,7 +48,7 @@ bool SlaveForceSensing::OnInstrument(const mjModel* m, int geom) const {
 
 SlaveForceReadings SlaveForceSensing::Read(const mjModel* m, const mjData* d) const {
   SlaveForceReadings r;
-  r.time_s = d->time;
+  r.time_s = d->time - m->opt.timestep;  // the state the step solved (d->time is already past it)
 
   // The truth: every instrument-tissue contact's force, on the instrument.
   for (int i = 0; i < d->ncon; ++i) {
@@ -96,14 +98,16 @@ SlaveForceReadings SlaveForceSensing::Read(const mjModel* m, const mjData* d) co
   }
   // J^T F = tau in the least-squares sense (J J^T is regular while the tip is off the RCM).
   const Eigen::Matrix3d JJt = J * J.transpose();
-  r.servo_estimate.force_N = JJt.ldlt().solve(J * tau);
   const Vector3d tip = At(d->site_xpos + 3 * tip_site_);
+  // With the tip at the RCM (insertion ~0) the joints cannot tell a force: no estimate.
+  r.servo_estimate_valid = (tip - rcm_).norm() > kMinLeverForEstimate_m;
+  if (r.servo_estimate_valid) r.servo_estimate.force_N = JJt.ldlt().solve(J * tau);
   r.servo_estimate.moment_rcm_Nm = (tip - rcm_).cross(r.servo_estimate.force_N);
 
   // The tissue's own state and its law, positive into the tissue: the spring's rest holds the
   // block's weight at q = 0, so what the instrument must push is k d + c d'.
-  const int qadr = m->jnt_qposadr[tissue_joint_], vadr = m->jnt_dofadr[tissue_joint_];
-  r.tissue_indentation_m = -d->qpos[qadr];
+  const int vadr = m->jnt_dofadr[tissue_joint_];
+  r.tissue_indentation_m = -d->sensordata[tissue_sensor_];  // the solved step's position
   r.tissue_rate_m_s = -d->qvel[vadr];
   r.tissue_model_force_N = m->jnt_stiffness[tissue_joint_] * r.tissue_indentation_m +
                            m->dof_damping[vadr] * r.tissue_rate_m_s;

@@ -22,7 +22,7 @@ struct SlaveWrench {
 };
 
 struct SlaveForceReadings {
-  double time_s = 0.0;  // of the state the readings are of
+  double time_s = 0.0;  // of the state the readings are of (the step's start)
   int contacts = 0;     // instrument-tissue contacts
   SlaveWrench contact;  // MuJoCo's contact forces on the instrument (the truth)
   // The F/T sensor with the wrist's own weight removed (a tool-mass compensation, as a real
@@ -32,8 +32,10 @@ struct SlaveForceReadings {
   // q1, q2, q3 and the insertion, the force at the tip that explains it in the least-squares
   // sense (the instrument's inertia left out, as dVRK leaves it out).
   SlaveWrench servo_estimate;
+  bool servo_estimate_valid =
+      false;  // false (and the estimate zero) with the tip within 1 mm of the RCM
   double tissue_indentation_m = 0.0;  // the tissue surface's depth below its rest
-  double tissue_rate_m_s = 0.0;
+  double tissue_rate_m_s = 0.0;       // (the integrated velocity: one step after the position)
   double tissue_model_force_N = 0.0;  // k d + c d' of the tissue's spring and damper
 };
 
@@ -50,7 +52,8 @@ class SlaveForceSensing {
   bool OnInstrument(const mjModel* m, int geom) const;
 
   int instrument_body_ = -1, wrist_body_ = -1, tissue_geom_ = -1, tip_site_ = -1, ft_site_ = -1,
-      force_sensor_ = -1, torque_sensor_ = -1, tissue_joint_ = -1;
+      force_sensor_ = -1, torque_sensor_ = -1, tissue_joint_ = -1, tissue_sensor_ = -1;
+  static constexpr double kMinLeverForEstimate_m = 1e-3;
   std::array<int, 4> dof_{};    // q1, q2, q3, insertion
   double wrist_mass_kg_ = 0.0;  // the wrist's subtree (the wrist and the jaws)
   Eigen::Vector3d rcm_ = Eigen::Vector3d::Zero();

@@ -29,7 +29,7 @@ BaseAngles BaseOf(const Eigen::Matrix3d& R) {
 }
 
 TEST(ClassicFkm, FourRealRootsAndOnePhysicalOverTheWorkspaceInterior) {
-  // KINEMATICS.md: 4 real roots everywhere sampled, one physical assembly inside.
+  // docs/CONVENTIONS.md: 4 real roots everywhere sampled, one physical assembly inside.
   const Workspace interior{.max_tilt = 25.0 * kDegToRad, .max_torsion = 45.0 * kDegToRad};
   for (const Eigen::Matrix3d& R : SampleWorkspace(3000, 21, interior)) {
     const ClassicFkmResult fk = ClassicFkm(kGeometry, BaseOf(R));

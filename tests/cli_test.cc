@@ -6,8 +6,11 @@
 #include <iomanip>
 #include <sstream>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "io/build_info.h"
 #include "io/csv_table.h"
 #include "src/master/master_ikm.h"
 #include "src/master/workspace.h"
@@ -242,7 +245,71 @@ TEST(Cli, ModelRenderAndRun) {
   EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.err.find("ok after 0.200 s simulated (200 ticks)"), std::string::npos) << run.err;
   std::ifstream summary(out + "/summary.json");
-  EXPECT_TRUE(summary.good());
+  ASSERT_TRUE(summary.good());
+  // Provenance: the build that ran it, MuJoCo's version, the scenario file's digest.
+  const nlohmann::json json = nlohmann::json::parse(summary);
+  const nlohmann::json& provenance = json.at("provenance");
+  EXPECT_EQ(provenance.at("spmtwin_version"), io::BuildInfo().version);
+  EXPECT_EQ(provenance.at("mujoco_version"), "2.2.2");
+  EXPECT_EQ(provenance.at("scenario_file_fnv1a64"), io::Fnv1a64(testing::ReadFile(scenario)));
+  EXPECT_GE(provenance.at("commit").get<std::string>().size(), 7u);
+  EXPECT_NE(provenance.at("compiler").get<std::string>(), "");
+}
+
+// A run's log has the sensor readings under the names `spmtwin fkm` reads: replaying it
+// gives each forward model's answers of the run, to 1e-12 rad.
+TEST(Cli, ALogReplaysThroughFkm) {
+  const std::string model = std::string(SPMTWIN_SOURCE_DIR) + "/models/master.xml";
+  const std::string scenario = TempPath("replay.yaml"), out = TempPath("replay_out");
+  std::ofstream(scenario)
+      << "duration_s: 1\nmodel: " << model << "\nhand: {kind: random, seed: 3, segment_s: 0.5}\n"
+      << "sensors: {preset: realistic, seed: 2}\nlog_solve_time: false\n"
+      << "controllers: [{builtin: fkm_monitor, params: {methods: [classic, improved, serial], "
+         "classic_tracking: true}}]\n";
+  const CliRun run = Spmtwin("run " + scenario + " --out " + out + " --overwrite");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  for (const std::string method : {"classic", "improved", "serial"}) {
+    const std::string replay = TempPath("replay_" + method + ".csv");
+    const CliRun fkm = Spmtwin("fkm --method " + method + (method == "classic" ? " --track" : "") +
+                               " --in " + out + "/log.csv --out " + replay);
+    ASSERT_EQ(fkm.exit_code, 0) << fkm.err;
+    std::ifstream log_in(out + "/log.csv"), replay_in(replay);
+    io::CsvReader log(log_in, "log.csv"), again(replay_in, replay);
+    const int lw = log.RequireColumn(method + "_qw"), lx = log.RequireColumn(method + "_qx"),
+              ly = log.RequireColumn(method + "_qy"), lz = log.RequireColumn(method + "_qz");
+    const int rw = again.RequireColumn("qw"), rx = again.RequireColumn("qx"),
+              ry = again.RequireColumn("qy"), rz = again.RequireColumn("qz");
+    // The raw encoder outputs are logged beside the calibrated readings.
+    EXPECT_GE(log.Column("raw_t2B"), 0);
+    int rows = 0;
+    double worst = 0.0;
+    while (log.Next()) {
+      ASSERT_TRUE(again.Next()) << method << ": the replay has fewer rows";
+      const Eigen::Quaterniond logged(log.Number(lw), log.Number(lx), log.Number(ly),
+                                      log.Number(lz));
+      const Eigen::Quaterniond replayed(again.Number(rw), again.Number(rx), again.Number(ry),
+                                        again.Number(rz));
+      if (std::isnan(logged.w())) {
+        EXPECT_TRUE(std::isnan(replayed.w())) << method << " row " << rows;
+      } else {
+        worst = std::max(worst, logged.angularDistance(replayed));
+      }
+      ++rows;
+    }
+    EXPECT_FALSE(again.Next());
+    EXPECT_EQ(rows, 1000);
+    EXPECT_LE(worst, 1e-12) << method;
+  }
+}
+
+TEST(Cli, VersionNamesTheBuildMujocoAndTheCompiler) {
+  const CliRun run = Spmtwin("--version");
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  const io::BuildInfoData& build = io::BuildInfo();
+  EXPECT_EQ(run.out, "spmtwin " + build.version + " (commit " + build.commit + "), MuJoCo 2.2.2, " +
+                         build.compiler + "\n");
+  EXPECT_EQ(io::Fnv1a64(""), "cbf29ce484222325");  // the FNV-1a 64 offset basis
+  EXPECT_EQ(io::Fnv1a64("a"), "af63dc4c8601ec8c");
 }
 
 TEST(Cli, AccuracyCheckFailsWhenAThresholdIsTightenedBelowTheMeasuredValue) {

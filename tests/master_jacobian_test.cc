@@ -1,5 +1,5 @@
 // A, B and J (paper eqs. 10-13) against central finite differences, the dexterity
-// bounds of KINEMATICS.md, and the singular status.
+// bounds of docs/CONVENTIONS.md, and the singular status.
 #include "src/master/master_jacobian.h"
 
 #include <cmath>
@@ -77,7 +77,7 @@ TEST(Jacobian, JMapsBaseRatesToThePlatformAngularVelocity) {
 }
 
 TEST(Jacobian, DexterityOverTheWorkspaceStaysAboveTheSpecBound) {
-  // KINEMATICS.md: above 0.17 over the workspace, 0.369 at home.
+  // docs/CONVENTIONS.md: above 0.17 over the workspace, 0.369 at home.
   std::vector<Eigen::Matrix3d> poses = SampleWorkspace(20000, 10);
   for (const Eigen::Matrix3d& R : WorkspaceEdgePoses()) poses.push_back(R);
   double lowest = 1.0;

@@ -131,8 +131,8 @@ TEST_F(CompiledMaster, CompilesClosedAtHome) {
 }
 
 // The joints' world frames against tests/data/master_joint_frames.csv (computed independently
-// of this project from KINEMATICS.md, for the poses of master_poses.csv): the model's axes and
-// leg A's joint centres as MuJoCo computes them from the MJCF, not as the generator meant them.
+// of this project from docs/CONVENTIONS.md, for the poses of master_poses.csv): the model's axes
+// and leg A's joint centres as MuJoCo computes them from the MJCF, not as the generator meant them.
 TEST_F(CompiledMaster, JointFramesAreTheIndependentReferenceFrames) {
   std::map<int, Eigen::Matrix3d> pose_of;
   for (const testing::ReferencePose& pose : testing::LoadReferencePoses())

@@ -1,4 +1,4 @@
-// Euler angles, quaternions, wrapping and the geodesic angle (KINEMATICS.md, "Frames").
+// Euler angles, quaternions, wrapping and the geodesic angle (docs/CONVENTIONS.md, "Frames").
 #include "src/math/rotation.h"
 
 #include <cmath>
@@ -39,7 +39,7 @@ TEST(Euler, RoundTripOnRandomRotations) {
 }
 
 TEST(Euler, DegenerateNutationPutsEverythingInPsi) {
-  // theta = 0: only psi + phi is defined; KINEMATICS.md sets phi = 0.
+  // theta = 0: only psi + phi is defined; docs/CONVENTIONS.md sets phi = 0.
   const EulerZXZ e = EulerFromRotation(Rz(0.7) * Rz(0.2));
   EXPECT_EQ(e.theta, 0.0);
   EXPECT_EQ(e.phi, 0.0);
@@ -51,7 +51,7 @@ TEST(Euler, DegenerateNutationPutsEverythingInPsi) {
 }
 
 TEST(Euler, PhiIsZeroExactlyWhenXEIsHorizontal) {
-  // The pinned self-rotation experiment relies on this (KINEMATICS.md).
+  // The pinned self-rotation experiment relies on this (docs/CONVENTIONS.md).
   const Eigen::Matrix3d R = Rz(1.1) * Rx(0.4);
   EXPECT_NEAR(R.col(0).z(), 0.0, 1e-16);
   EXPECT_NEAR(EulerFromRotation(R).phi, 0.0, 1e-15);

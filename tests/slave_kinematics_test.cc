@@ -1,4 +1,4 @@
-// The slave's kinematics: home as KINEMATICS.md gives it, round trips on seeded random
+// The slave's kinematics: home as docs/CONVENTIONS.md gives it, round trips on seeded random
 // configurations and near the singularities, the branch rule, limits and statuses.
 #include "src/slave/slave_kinematics.h"
 

@@ -186,7 +186,7 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
   fkm->add_flag("--details", fkm_options->details,
                 "Also write residual, conditioning and the leg-B passive angles t2B, t3B");
   fkm->add_option("--geometry", fkm_options->geometry,
-                  "Master geometry YAML (default: the device of KINEMATICS.md, as in "
+                  "Master geometry YAML (default: the device of docs/CONVENTIONS.md, as in "
                   "models/master_default.yaml)");
   fkm->add_option("--in", fkm_options->in, "Input CSV (default: standard input)");
   fkm->add_option("--out", fkm_options->out, "Output CSV (default: standard output)");
@@ -203,7 +203,7 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
       "invalid_input when the quaternion is not finite or its norm is off 1 by > 1e-3.");
   ik->add_flag("--details", ik_options->details, "Also write leg A's inner angles t2A..t5A");
   ik->add_option("--geometry", ik_options->geometry,
-                 "Master geometry YAML (default: KINEMATICS.md)");
+                 "Master geometry YAML (default: docs/CONVENTIONS.md)");
   ik->add_option("--in", ik_options->in, "Input CSV (default: standard input)");
   ik->add_option("--out", ik_options->out, "Output CSV (default: standard output)");
   ik->callback(

@@ -5,12 +5,18 @@
 #include "apps/spmtwin/kinematics_commands.h"
 #include "apps/spmtwin/sim_commands.h"
 #include "apps/spmtwin/study_commands.h"
+#include "io/build_info.h"
 #include "io/stop_request.h"
+#include "sim/mujoco_model.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
       "spmtwin: a physics-simulated digital twin of a special spherical parallel master\n"
       "(Saafi et al. 2020) tele-operating an RCM surgical slave. Angles in rad, lengths in m."};
+  const spmtwin::io::BuildInfoData& build = spmtwin::io::BuildInfo();
+  app.set_version_flag("--version", "spmtwin " + build.version + " (commit " + build.commit +
+                                        "), MuJoCo " + spmtwin::sim::MujocoVersion() + ", " +
+                                        build.compiler);
   app.require_subcommand(1);
   spmtwin::io::InstallStopHandlers();
   int exit_code = 0;

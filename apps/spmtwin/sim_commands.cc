@@ -198,7 +198,7 @@ void AddSimCommands(CLI::App& app, int& exit_code) {
       ->required()
       ->check(CLI::IsMember({"master", "slave", "teleop"}));
   model->add_option("--geometry", model_options->geometry,
-                    "Master geometry YAML (default: KINEMATICS.md)");
+                    "Master geometry YAML (default: docs/CONVENTIONS.md)");
   model->add_option("--out", model_options->out, "Output MJCF file (default: standard output)");
   model->add_flag("--pin-theta5A", model_options->pin_theta5A,
                   "Master: seal the Z5A joint (phi = 0), the pinned self-rotation experiment "
@@ -231,7 +231,7 @@ void AddSimCommands(CLI::App& app, int& exit_code) {
       "--qpos", render_options->qpos_file,
       "File of the model's nq qpos values (whitespace or comma separated) instead of --pose");
   render->add_option("--geometry", render_options->geometry,
-                     "Master geometry YAML for --pose (default: KINEMATICS.md)");
+                     "Master geometry YAML for --pose (default: docs/CONVENTIONS.md)");
   render->add_option("--camera", render_options->camera, "front, side, top or oblique")
       ->default_str("oblique");
   render->add_option("--width", render_options->width, "Image width (px)")

@@ -326,7 +326,7 @@ void AddStudyCommands(CLI::App& app, int& exit_code) {
       ->default_str("60")
       ->check(CLI::Range(0.0, 180.0));
   dexterity->add_option("--geometry", dex->geometry,
-                        "Master geometry YAML (default: KINEMATICS.md)");
+                        "Master geometry YAML (default: docs/CONVENTIONS.md)");
   dexterity->add_option("--out", dex->out, "Output folder")->default_str("out/dexterity");
   dexterity->add_flag("--overwrite", dex->overwrite,
                       "Replace the maps of a previous run in the folder");

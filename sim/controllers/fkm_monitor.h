@@ -13,7 +13,7 @@
 // own deflection included), phi_min_theta_deg (default 5: phi's statistics leave out the
 // ticks whose true nutation is below this; at theta = 0, phi is undefined and near it an
 // orientation error e moves phi by up to e / sin(theta); with 0 every tick counts, phi
-// taken by KINEMATICS.md's extraction, which gives phi = 0 at theta = 0 exactly).
+// taken by docs/CONVENTIONS.md's extraction, which gives phi = 0 at theta = 0 exactly).
 #pragma once
 
 #include <string>

@@ -16,6 +16,14 @@
 namespace spmtwin::sim {
 namespace {
 
+// The largest share in [0, 1] of `add` that keeps `existing + share * add` within
+// [-limit, limit] (0 when `existing` is already at or past the limit in that direction).
+double Headroom(double existing, double add, double limit) {
+  if (add == 0.0 || std::abs(existing + add) <= limit) return 1.0;
+  const double room = std::copysign(limit, add) - existing;
+  return std::clamp(room / add, 0.0, 1.0);
+}
+
 // A positive number, or the fallback when the key is absent.
 double PositiveNumber(ControllerParams& params, std::string_view key, double fallback) {
   const double value = params.Number(key, fallback);
@@ -28,7 +36,7 @@ std::unique_ptr<Controller> CreateTeleop(const ControllerContext& context) {
   if (mj_name2id(context.model, mjOBJ_BODY, mjcf::names::kSlaveFirstLink) < 0) {
     context.params->Fail("", "the model has no slave (use models/teleop.xml)");
   }
-  if (options.haptics.clutch_hold_stiffness_Nm_per_rad > 0.0 && !options.haptics.force_feedback) {
+  if (options.haptics.clutch_hold() && !options.haptics.force_feedback) {
     try {
       MasterStatics check(context.model);
     } catch (const MujocoError& error) {
@@ -122,6 +130,10 @@ TeleopOptions ParseTeleopParams(ControllerParams& p, double duration_s) {
     if (!(h.passivity_margin_J >= 0.0 && h.passivity_margin_J <= 1.0))
       pc->Fail("margin_J", "must be in [0, 1] J");
   }
+  if (h.passivity && !h.force_feedback)
+    p.Fail("passivity", "guards the force feedback's channel: give force_feedback too");
+  if (h.passivity && !(h.feedback_scale > 0.0))
+    p.Fail("passivity", "needs a force_feedback scale above 0");
   if (p.HasAngle("follow_error")) {
     h.follow_error_tolerance_rad = p.Angle("follow_error", 0.0);
     if (!(h.follow_error_tolerance_rad > 0.0)) p.Fail("follow_error_deg", "must be positive");
@@ -180,7 +192,7 @@ TeleopController::TeleopController(const kin::MasterGeometry& master, const mjMo
                   options_.haptics.passivity_max_admittance, options_.haptics.passivity_margin_J) {
   if (options_.haptics.force_feedback && slave_forces_ == nullptr)
     throw MujocoError("force feedback needs the slave's force sensing");
-  if (options_.haptics.force_feedback || options_.haptics.clutch_hold_stiffness_Nm_per_rad > 0.0)
+  if (options_.haptics.force_feedback || options_.haptics.clutch_hold())
     motors_ = std::make_unique<MasterStatics>(model);
   // The handle-to-instrument offset of the two home poses (the alignment check's reference).
   R_ET_home_ = options_.mapping.R_SM.transpose() * slave_.Forward(slave_.home()).R_ST;
@@ -226,7 +238,10 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
     }
     sent.command = filtered_;
   }
-  sent.in_J = master_port_.in_J();
+  // In the slave's energies (see RenderFeedback): the master's IN over the feedback scale.
+  sent.in_J = options_.haptics.feedback_scale > 0.0
+                  ? master_port_.in_J() / options_.haptics.feedback_scale
+                  : 0.0;
   to_slave_.Push(tick.time_s, sent);
 
   // The slave's side, on what has arrived.
@@ -271,7 +286,6 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
   // The press of the clutch: where the handle is (held there while pressed), and the
   // handle-to-instrument offset then.
   if (now.clutched && !clutch_was_pressed_ && arrived.valid) {
-    R_clutch_hold_ = arrived.command.R_0E;
     offset_at_press_ =
         previous_pose.R_ST.transpose() * options_.mapping.R_SM * arrived.command.R_0E;
     clutch_offset_pending_ = true;
@@ -400,48 +414,55 @@ void TeleopController::RenderFeedback(const ControlTick& tick, const kin::FkmRes
     effort.head<3>() = scale * map.rotation_scale * (map.R_SM.transpose() * arrived.moment_S_Nm);
     effort(3) = scale * map.insertion_scale * arrived.axial_N;
   }
-  // While clutched, the motors hold the handle's orientation where the clutch went down.
+  // While clutched, the motors hold the handle's orientation where it was when the clutch
+  // went down (on the master's side: no delay).
   const HapticOptions& h = options_.haptics;
-  if (valid && master_clutched && h.clutch_hold_stiffness_Nm_per_rad > 0.0) {
+  const bool hold = h.clutch_hold();
+  if (master_clutched && !master_clutch_was_pressed_ && valid) R_clutch_hold_ = fkm.R_0E;
+  if (!master_clutched || valid) master_clutch_was_pressed_ = master_clutched;
+  if (valid && master_clutched && hold) {
     const Eigen::AngleAxisd error(R_clutch_hold_ * fkm.R_0E.transpose());
     now.clutch_hold_moment_Nm = h.clutch_hold_stiffness_Nm_per_rad * error.angle() * error.axis() -
                                 h.clutch_hold_damping_Nms_per_rad * velocity.head<3>();
   }
-  now.master_port = master_port_.Step(effort, velocity, arrived.in_J, dt);
+  // The channel's energies are the slave's: the master's efforts are `scale` times the
+  // slave's for the same power, so its budget (the slave's IN) is scaled up by `scale`.
+  const double budget_J = arrived.in_J * scale;
+  now.master_port = master_port_.Step(effort, velocity, budget_J, dt);
   effort = now.master_port.value;
   if (!have_jacobian) {
     // No orientation or no Jacobian: nothing rendered.
-    master_port_.Account(Eigen::Vector4d::Zero(), velocity, arrived.in_J, dt);
+    master_port_.Account(Eigen::Vector4d::Zero(), velocity, budget_J, dt);
     return;
   }
-  Eigen::Vector3d torques = jacobian.J.transpose() * (effort.head<3>() + now.clutch_hold_moment_Nm);
-  // Saturation keeps the direction: the whole torque vector is scaled into the limits.
-  const double largest = torques.cwiseAbs().maxCoeff();
-  double kept = 1.0;  // the share of the asked torques the limits leave
-  if (largest > motors_->motor_limit_Nm()) {
-    kept = motors_->motor_limit_Nm() / largest;
-    torques *= kept;
-    now.feedback_saturated = true;
+  // Saturation against what is left of each motor's range after the controllers before
+  // this one (e.g. gravity compensation): the feedback and the hold are scaled down
+  // together, keeping their direction, until every motor's total fits.
+  const Eigen::Vector3d asked =
+      jacobian.J.transpose() * (effort.head<3>() + now.clutch_hold_moment_Nm);
+  double kept = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const int motor = motors_->motors()[static_cast<std::size_t>(k)];
+    kept = std::min(kept, Headroom(commands.Get(motor), asked(k), motors_->motor_limit_Nm()));
   }
-  double slider_force = effort(3);
-  if (std::abs(slider_force) > motors_->slider_limit_N()) {
-    slider_force = std::copysign(motors_->slider_limit_N(), slider_force);
-    now.feedback_saturated = true;
-  }
+  const int slider = motors_->slider_motor();
+  const double kept_slider = Headroom(commands.Get(slider), effort(3), motors_->slider_limit_N());
+  now.feedback_saturated = kept < 1.0 || kept_slider < 1.0;
+  const Eigen::Vector3d torques = kept * asked;
+  const double slider_force = kept_slider * effort(3);
   for (int k = 0; k < 3; ++k)
     commands.Add(motors_->motors()[static_cast<std::size_t>(k)], torques(k));
-  commands.Add(motors_->slider_motor(), slider_force);
+  commands.Add(slider, slider_force);
   now.feedback_moment_M_Nm = effort.head<3>();
   now.motor_torques_Nm = torques;
   now.slider_force_N = slider_force;
-  // What the motors render on the handle, scaled back to the slave: m = J^-T tau.
-  const Eigen::Vector3d rendered_M = jacobian.J.transpose().partialPivLu().solve(torques);
-  Eigen::Vector4d rendered;  // the channel's part (the clutch's hold is local)
-  rendered << rendered_M - kept * now.clutch_hold_moment_Nm, slider_force;
-  master_port_.Account(rendered, velocity, arrived.in_J, dt);
+  // What the motors render on the handle for the channel (J^-T tau without the local hold):
+  // exactly kept times the asked effort, since tau = kept J^T (effort + hold).
+  Eigen::Vector4d rendered;
+  rendered << kept * effort.head<3>(), slider_force;
+  master_port_.Account(rendered, velocity, budget_J, dt);
   if (scale > 0.0) {
-    now.rendered_moment_S_Nm =
-        map.R_SM * (rendered_M - kept * now.clutch_hold_moment_Nm) / (scale * map.rotation_scale);
+    now.rendered_moment_S_Nm = map.R_SM * rendered.head<3>() / (scale * map.rotation_scale);
     now.rendered_axial_N = slider_force / (scale * map.insertion_scale);
   }
 }
@@ -482,9 +503,11 @@ void TeleopController::Record(const ControlTick& tick, LogRow& row) {
         std::max(ts.environment_moment_peak_Nm, t.environment_moment_S_Nm.norm());
     ts.environment_axial_peak_N =
         std::max(ts.environment_axial_peak_N, std::abs(t.environment_axial_N));
-    moment_error_sum_squares_ += (t.rendered_moment_S_Nm - t.environment_moment_S_Nm).squaredNorm();
+    if (contact)  // in contact: where there is a force to render
+      moment_error_sum_squares_ +=
+          (t.rendered_moment_S_Nm - t.environment_moment_S_Nm).squaredNorm();
     const double axial_error = t.rendered_axial_N - t.environment_axial_N;
-    axial_error_sum_squares_ += axial_error * axial_error;
+    if (contact) axial_error_sum_squares_ += axial_error * axial_error;
     ts.feedback_saturated_ticks += t.feedback_saturated;
     ts.master_pc_ticks += t.master_port.gain > 0.0;
     ts.slave_pc_ticks += t.slave_port.gain > 0.0;
@@ -576,8 +599,8 @@ TeleopSummary TeleopController::summary() const {
     s.contact_tracking_rms_rad = rms(contact_sum_squares_, contact_ticks_);
     s.free_tip_rms_m = rms(free_tip_sum_squares_, free_ticks_);
     s.contact_tip_rms_m = rms(contact_tip_sum_squares_, contact_ticks_);
-    s.moment_rms_error_Nm = rms(moment_error_sum_squares_, ticks_);
-    s.axial_rms_error_N = rms(axial_error_sum_squares_, ticks_);
+    s.moment_rms_error_Nm = rms(moment_error_sum_squares_, contact_ticks_);
+    s.axial_rms_error_N = rms(axial_error_sum_squares_, contact_ticks_);
   }
   if (s.window_ticks > 0) {
     const double n = static_cast<double>(s.window_ticks);

@@ -11,7 +11,7 @@
 // max_grip_speed_rad_s, singularity_margin_deg, clutch_s ([start, end] intervals, s),
 // start_insertion_m (the slave's insertion at t = 0); the haptic side (README, "Haptic
 // tele-operation"): force_feedback {source: sensor | servo_estimate | contact, scale},
-// delay_s (one way, 0-0.1 s), passivity {enabled, max_damping}, follow_error_deg;
+// delay_s (one way, 0-1 s), passivity {enabled, max_damping}, follow_error_deg;
 // command_filter_hz, stability_window_s [start, end]; dVRK's behaviours: alignment_deg,
 // clutch_hold {stiffness_Nm_per_rad, damping_Nms_per_rad}, insertion_floor_m.
 #pragma once
@@ -63,6 +63,9 @@ struct HapticOptions {
   // was when the clutch went down (a rotational spring and damper, N m/rad, N m s/rad);
   // 0: off.
   double clutch_hold_stiffness_Nm_per_rad = 0.0, clutch_hold_damping_Nms_per_rad = 0.0;
+  bool clutch_hold() const {
+    return clutch_hold_stiffness_Nm_per_rad > 0.0 || clutch_hold_damping_Nms_per_rad > 0.0;
+  }
   // The insertion never goes below this (m): the instrument stays out past the cannula.
   double insertion_floor_m = 0.0;
   // The stability verdict's window (s): the hand holds still pressing the tissue; the
@@ -213,6 +216,7 @@ class TeleopController : public Controller {
   double control_period_s_;
   Eigen::Matrix3d R_ET_home_ = Eigen::Matrix3d::Identity();  // handle to instrument at home
   bool clutch_was_pressed_ = false, clutch_offset_pending_ = false;
+  bool master_clutch_was_pressed_ = false;
   Eigen::Matrix3d R_clutch_hold_ = Eigen::Matrix3d::Identity();    // the handle at the press
   Eigen::Matrix3d offset_at_press_ = Eigen::Matrix3d::Identity();  // R_ST^T R_SM R_0E then
   kin::DelayLine<MasterSample> to_slave_;

@@ -404,7 +404,7 @@ std::string MasterMjcf(const kin::AsBuiltDevice& device, const MasterModelOption
   world.comment = fmt::format(
       R"(The special SPM master of Saafi et al. 2020 (leg A URU, legs B and C RRR), generated
      by `spmtwin model master` from the geometry the solvers use{}; do not edit by hand.
-     Frames: KINEMATICS.md, base frame 0 = world axes, centre of rotation at {}.
+     Frames: docs/CONVENTIONS.md, base frame 0 = world axes, centre of rotation at {}.
      Every hinge's qpos is its model angle (ref = home angle). The platform is a free body
      held by the three legs alone (its body frame is the ground truth); each leg is its own
      tree from the base, closed onto the platform by a weld of the leg's last body (the

@@ -51,7 +51,7 @@ struct MasterModelOptions {
   double trigger_range_rad = 0.6;  // 0 (released) .. fully pulled
   double finger_stiffness_Nm_per_rad = 0.05;
   // The pinned self-rotation experiment (paper section 5): Z5A sealed with a pin, so the
-  // platform keeps X_E horizontal and phi = 0 (KINEMATICS.md). The theta5A hinge is left
+  // platform keeps X_E horizontal and phi = 0 (docs/CONVENTIONS.md). The theta5A hinge is left
   // out (link 5 rigid on link 4 at the home angle): exact, not a soft equality.
   bool pin_theta5A = false;
   // With pin_theta5A: 0 seals Z5A rigidly; > 0 is the elastic pin of the paper's experiment,

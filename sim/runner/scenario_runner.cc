@@ -3,11 +3,14 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include <fmt/format.h>
 
+#include "io/build_info.h"
 #include "io/input_error.h"
 #include "io/output_file.h"
 #include "io/output_folder.h"
@@ -92,12 +95,30 @@ void Simulate(const io::Scenario& scenario, Twin& twin, LogTable& log, Snapshott
   summary.sim_seconds_per_wall_second = wall_s > 0 ? twin.data()->time / wall_s : 0.0;
 }
 
+// The digest of the scenario file's bytes ("unreadable" when it cannot be read now).
+std::string ScenarioFileDigest(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "unreadable";
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return io::Fnv1a64(bytes.str());
+}
+
 // summary.json: the run, then what the twin's recorders and the snapshots say.
 nlohmann::ordered_json SummaryDocument(const io::Scenario& scenario, const RunSummary& r,
                                        const Twin* twin, const Snapshotter& snapshots) {
   SummaryJson j;
   j.Text("scenario", scenario.name);
   j.Text("source", scenario.source);
+  // What ran it: the build and the exact scenario file (a digest of its bytes).
+  const io::BuildInfoData& build = io::BuildInfo();
+  j.BeginObject("provenance");
+  j.Text("spmtwin_version", build.version);
+  j.Text("commit", build.commit);
+  j.Text("compiler", build.compiler);
+  j.Text("mujoco_version", MujocoVersion());
+  j.Text("scenario_file_fnv1a64", ScenarioFileDigest(scenario.source));
+  j.EndObject();
   j.Text("status", ToString(r.status));
   j.Text("message", r.message);
   if (!r.ok()) j.Text("reason", ToString(r.reason));

@@ -149,6 +149,11 @@ Twin::Twin(const io::Scenario& scenario, ControllerRegistry& registry)
   loop_->Add(sensors_.get(), "the master's sensors");
   loop_->ReserveForEnvironment(master_->finger());
   const int grip_weld = mj_name2id(model_.get(), mjOBJ_EQUALITY, mjcf::names::kHandGripWeld);
+  if (std::isfinite(scenario.hand_release_s) && grip_weld < 0) {
+    FailAt(scenario, "hand", "release_s",
+           fmt::format("the model has no hand grip (equality '{}') to let go of",
+                       mjcf::names::kHandGripWeld));
+  }
   loop_->BeforeStep([this, &scenario, grip_weld](double t, mjData* d) {
     if (t >= scenario.hand_release_s && grip_weld >= 0) {
       model_->eq_active[grip_weld] = 0;  // hands off: the handle is left to the motors
@@ -173,6 +178,7 @@ Twin::Twin(const io::Scenario& scenario, ControllerRegistry& registry)
   truth_ = std::make_unique<GroundTruthRecorder>(*master_);
   mechanism_ = std::make_unique<MechanismRecorder>(*master_, scenario.hand);
   log_recorders_.push_back(truth_.get());
+  log_recorders_.push_back(sensors_.get());  // the readings, replayable by spmtwin fkm
   summary_recorders_ = {mechanism_.get(), sensors_.get()};
   for (const LoadedController& c : controllers_) {
     log_recorders_.push_back(c.controller.get());

@@ -66,12 +66,16 @@ void SlaveForceRecorder::Record(const ControlTick& tick, LogRow& row) {
     ++contact_ticks_;
     peak_N_ = std::max(peak_N_, r.contact.force_N.norm());
     sensor_sum_squares_ += (r.sensor.force_N - r.contact.force_N).squaredNorm();
-    servo_sum_squares_ += (r.servo_estimate.force_N - r.contact.force_N).squaredNorm();
+    if (r.servo_estimate_valid) {
+      ++servo_ticks_;
+      servo_sum_squares_ += (r.servo_estimate.force_N - r.contact.force_N).squaredNorm();
+    }
   }
   row.Integer("instrument_contacts", r.contacts);
   WrenchColumns(row, "contact", r.contact);
   WrenchColumns(row, "ft", r.sensor);
   WrenchColumns(row, "servo", r.servo_estimate);
+  row.Integer("servo_valid", r.servo_estimate_valid);
   row.Number("tissue_indentation_m", r.tissue_indentation_m);
   row.Number("tissue_force_N", r.tissue_model_force_N);
 }
@@ -79,7 +83,8 @@ void SlaveForceRecorder::Record(const ControlTick& tick, LogRow& row) {
 void SlaveForceRecorder::Summarize(SummaryWriter& out) const {
   const double n = static_cast<double>(std::max(contact_ticks_, 1L));
   const double sensor_rms = std::sqrt(sensor_sum_squares_ / n);
-  const double servo_rms = std::sqrt(servo_sum_squares_ / n);
+  const double servo_rms =
+      std::sqrt(servo_sum_squares_ / static_cast<double>(std::max(servo_ticks_, 1L)));
   const double percent = peak_N_ > 0.0 ? 100.0 / peak_N_ : 0.0;
   out.BeginObject("slave_forces");
   out.Integer("contact_ticks", contact_ticks_);

@@ -54,7 +54,7 @@ class SlaveForceRecorder final : public Recorder {
   SlaveForceSensing sensing_;
   SlaveForceReadings readings_;
   double peak_N_ = 0.0, sensor_sum_squares_ = 0.0, servo_sum_squares_ = 0.0;
-  long contact_ticks_ = 0;
+  long contact_ticks_ = 0, servo_ticks_ = 0;  // in contact; of those, with a servo estimate
 };
 
 }  // namespace spmtwin::sim

@@ -19,7 +19,7 @@ hand:
   kind: random          # random | waypoints | csv
   seed: 1
   segment_s: 1.25       # one random waypoint every 1.25 s, minimum jerk between them
-  max_tilt_deg: 30      # the workspace of KINEMATICS.md
+  max_tilt_deg: 30      # the workspace of docs/CONVENTIONS.md
   max_torsion_deg: 50
 # The controllers, in the order they run at each control tick: built-ins by name
 # (fkm_monitor, teleop) or a plugin by path (`plugin: lib.so`, see examples/), each with its

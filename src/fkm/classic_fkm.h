@@ -36,7 +36,7 @@ struct ClassicFkmResult : FkmResult {
   int newton_iterations = 0;
 };
 
-// Every physical assembly for the base angles (rad), sorted by the rule of KINEMATICS.md:
+// Every physical assembly for the base angles (rad), sorted by the rule of docs/CONVENTIONS.md:
 // nearest `hint` (geodesic angle) when one is given, else smallest tilt. The first is the
 // answer. Status: kInvalidInput (an angle not finite or beyond kMaxJointReadingRad),
 // kNoRealRoot (no physical assembly),

@@ -15,7 +15,7 @@
 
 namespace spmtwin::kin {
 
-// The paper's three methods (section 4; KINEMATICS.md, "The three forward models").
+// The paper's three methods (section 4; docs/CONVENTIONS.md, "The three forward models").
 enum class FkmMethod { kClassic, kImproved, kSerial };
 
 // Every method, in the order of the enum.

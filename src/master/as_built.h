@@ -1,4 +1,4 @@
-// The device as built: the nominal geometry of KINEMATICS.md with the errors of manufacture
+// The device as built: the nominal geometry of docs/CONVENTIONS.md with the errors of manufacture
 // and assembly, leg by leg. The solvers assume the nominal geometry (that is all a real
 // controller knows); the twin simulates the device as built, so that the solvers' errors
 // have the physical causes a real device's have.

@@ -53,7 +53,7 @@ MasterAxes ClosureAxes(const MasterGeometry& geometry, const ClosureEquations& c
                        const Eigen::Matrix3d& R_0E);
 
 // True when the pose is an assembly of this device: leg A on its fork side
-// (Z5A . X1A > 0) and legs B and C in the device's working modes (KINEMATICS.md).
+// (Z5A . X1A > 0) and legs B and C in the device's working modes (docs/CONVENTIONS.md).
 bool IsPhysicalAssembly(const MasterGeometry& geometry, const MasterAxes& axes);
 
 // The tests of IsPhysicalAssembly as forms in (xi, sigma), to check many candidate roots

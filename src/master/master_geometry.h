@@ -1,4 +1,4 @@
-// The special SPM master's geometry: the parameters of KINEMATICS.md, validated, and the
+// The special SPM master's geometry: the parameters of docs/CONVENTIONS.md, validated, and the
 // constants every solver derives from them, computed once. Immutable after construction.
 #pragma once
 
@@ -26,7 +26,7 @@ struct UruChainDimensions {
   double link3_length_m = 0.09;           // |P3 P4|
 };
 
-// User-facing parameters (rad, m). The defaults are the device of KINEMATICS.md.
+// User-facing parameters (rad, m). The defaults are the device of docs/CONVENTIONS.md.
 struct MasterGeometryParams {
   double alpha = 40.0 * kDegToRad;   // legs B, C first link: angle(Z1k, Z2k)
   double beta = 85.0 * kDegToRad;    // legs B, C second link: angle(Z2k, Z3k)
@@ -83,7 +83,7 @@ class MasterGeometry {
   // of range or the home pose R_0E = I is unreachable.
   explicit MasterGeometry(const MasterGeometryParams& params);
 
-  // The default device of KINEMATICS.md.
+  // The default device of docs/CONVENTIONS.md.
   static const MasterGeometry& Default();
 
   const MasterGeometryParams& params() const { return params_; }

@@ -1,5 +1,5 @@
 // Inverse kinematic model of the master: platform orientation R_0E to every joint angle,
-// in the device's working modes (KINEMATICS.md).
+// in the device's working modes (docs/CONVENTIONS.md).
 #pragma once
 
 #include <Eigen/Core>

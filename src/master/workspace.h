@@ -1,4 +1,4 @@
-// The master's workspace (KINEMATICS.md, "Workspace") and seeded samples of it.
+// The master's workspace (docs/CONVENTIONS.md, "Workspace") and seeded samples of it.
 #pragma once
 
 #include <cstdint>

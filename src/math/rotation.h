@@ -1,6 +1,6 @@
 // Rotation helpers shared by every model: elementary rotations, the paper's ZXZ Euler
 // angles, canonical quaternions and the geodesic angle between two orientations.
-// Conventions: ../shared/spec/KINEMATICS.md, section "Frames".
+// Conventions: ../shared/spec/docs/CONVENTIONS.md, section "Frames".
 #pragma once
 
 #include <Eigen/Core>
@@ -40,7 +40,7 @@ struct EulerZXZ {
   double phi = 0.0;    // self-rotation
 };
 
-// Extracts (psi, theta, phi) as KINEMATICS.md defines it; at theta = 0 or pi, phi = 0.
+// Extracts (psi, theta, phi) as docs/CONVENTIONS.md defines it; at theta = 0 or pi, phi = 0.
 EulerZXZ EulerFromRotation(const Eigen::Matrix3d& R_0E);
 Eigen::Matrix3d RotationFromEuler(const EulerZXZ& euler);
 

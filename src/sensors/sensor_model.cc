@@ -81,23 +81,29 @@ MasterJointAngles MasterSensorModel::Read(const MasterJointAngles& truth_angles)
     for (std::size_t i = 0; i < kMasterJointCount; ++i) shaft_[i] = truth[i] + play_at_fixture_[i];
     shaft_set_ = true;
   }
-  MasterJointArray reading;
+  MasterJointArray reading, raw_now;
   for (std::size_t i = 0; i < kMasterJointCount; ++i) {
     const double raw = RawReading(i, Shaft(i, truth[i]));
+    raw_now[i] = raw;
     // Uncalibrated: the raw reading is taken as the model angle (zero = 0, reference = 0),
     // and nothing is left over from a calibration.
     reading[i] = calibrated_ ? raw - zero_[i] + reference_[i] + residual_offset_[i] : raw;
   }
   // The delay: readings queue up; each sensor reads its own age.
   history_.push_front(reading);
+  raw_history_.push_front(raw_now);
   int max_delay = 0;
   for (const JointSensorSpec& s : spec_.joints) max_delay = std::max(max_delay, s.delay_ticks);
-  while (static_cast<int>(history_.size()) > max_delay + 1) history_.pop_back();
+  while (static_cast<int>(history_.size()) > max_delay + 1) {
+    history_.pop_back();
+    raw_history_.pop_back();
+  }
   MasterJointArray delayed;
   for (std::size_t i = 0; i < kMasterJointCount; ++i) {
     const std::size_t age = std::min<std::size_t>(
         static_cast<std::size_t>(spec_.joints[i].delay_ticks), history_.size() - 1);
     delayed[i] = history_[age][i];
+    last_raw_[i] = raw_history_[age][i];
   }
   return FromArray(delayed);
 }

@@ -72,6 +72,10 @@ class MasterSensorModel {
 
   // One control tick's readings as model angles, from the true angles of this tick.
   MasterJointAngles Read(const MasterJointAngles& truth);
+  // The same tick's raw readings: each encoder's output (rad from its own zero mark, with
+  // its errors, quantised, delayed like the reading), before the calibration maps it to a
+  // model angle.
+  const MasterJointArray& last_raw() const { return last_raw_; }
 
   const MasterSensorSpec& spec() const { return spec_; }
   bool calibrated() const { return calibrated_; }
@@ -94,7 +98,8 @@ class MasterSensorModel {
   MasterJointArray zero_{};       // raw reading at the fixture
   MasterJointArray reference_{};  // nominal model angles of the reference pose
   bool calibrated_ = false;
-  std::deque<MasterJointArray> history_;  // for the delay
+  std::deque<MasterJointArray> history_, raw_history_;  // for the delay
+  MasterJointArray last_raw_{};
 };
 
 // Calibration on the bench (paper section 5): the platform blocked at `R_reference` by a

@@ -1,4 +1,4 @@
-// The slave: a PROMIS-like RCM robot (KINEMATICS.md, "Slave"). A spherical RRR chain whose
+// The slave: a PROMIS-like RCM robot (docs/CONVENTIONS.md, "Slave"). A spherical RRR chain whose
 // axes meet at the remote centre of motion (the incision), an insertion along the
 // instrument axis and a two-jaw gripper:
 //   R_ST = R_S0 Rz(q1) Rx(a1) Rz(q2) Rx(a2) Rz(q3),  Z_T = R_ST Z,  p_tip = d Z_T.
@@ -18,7 +18,7 @@ struct JointRange {
   double Clamp(double value) const { return value < min ? min : (value > max ? max : value); }
 };
 
-// Parameters of the slave (rad, m). Defaults: KINEMATICS.md; the joint ranges are this
+// Parameters of the slave (rad, m). Defaults: docs/CONVENTIONS.md; the joint ranges are this
 // project's choice (q2 stays in the elbow branch of home, clear of both singularities).
 struct SlaveParams {
   double a1 = 60.0 * kDegToRad;          // angle(u1, u2)

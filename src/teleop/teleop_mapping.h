@@ -17,7 +17,7 @@ struct TeleopMappingParams {
   // R_SM, the registration: the master's base frame M (frame 0 of the master's
   // kinematics) seen from the slave's base frame S. A rotation omega of the handle (in M)
   // becomes R_SM omega (in S). Identity: the bases are aligned. (Not the slave chain's
-  // R_S0 of KINEMATICS.md, its first joint's frame.)
+  // R_S0 of docs/CONVENTIONS.md, its first joint's frame.)
   Eigen::Matrix3d R_SM = Eigen::Matrix3d::Identity();
   double rotation_scale = 1.0;   // k: the instrument turns k times the handle's angle
   double insertion_scale = 1.0;  // slave insertion (m) per master slider travel (m)
