@@ -7,6 +7,7 @@
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <thread>
 #include <tuple>
 
 #include <fmt/format.h>
@@ -46,10 +47,15 @@ std::pair<int, int> ParseShard(const std::string& text) {
   return {shard, shards};
 }
 
+// The default --jobs: this machine's cores (at least 1, at most the option's 256).
+int DefaultJobs() {
+  return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 256u));
+}
+
 struct MonteCarloOptions {
   bool resume = false, overwrite = false;
   std::string scenario, shard = "0/1", out;
-  int seeds = 10, jobs = 1;
+  int seeds = 10, jobs = DefaultJobs();
   std::uint32_t first_seed = 1;
 };
 
@@ -72,7 +78,7 @@ int RunMonteCarloCommand(const MonteCarloOptions& o) {
 struct SweepOptions {
   bool resume = false, overwrite = false, allow_large = false, check = false, keep_runs = false;
   std::string sweep, shard = "0/1", out;
-  int jobs = 1;
+  int jobs = DefaultJobs();
 };
 
 int RunSweepCommand(const SweepOptions& o) {
@@ -249,8 +255,8 @@ void AddStudyCommands(CLI::App& app, int& exit_code) {
       ->default_str("10")
       ->check(CLI::Range(1, 1000000));
   montecarlo->add_option("--first-seed", mc->first_seed, "First seed")->default_str("1");
-  montecarlo->add_option("--jobs", mc->jobs, "Parallel runs on this machine")
-      ->default_str("1")
+  montecarlo->add_option("--jobs", mc->jobs, "Parallel runs on this machine (default: its cores)")
+      ->default_str(std::to_string(DefaultJobs()))
       ->check(CLI::Range(1, 256));
   montecarlo
       ->add_option("--shard", mc->shard,
@@ -274,8 +280,8 @@ void AddStudyCommands(CLI::App& app, int& exit_code) {
       "--shard i/K (scripts/slurm/, GNU parallel) and combine the files with `spmtwin merge`.");
   sweep->add_option("sweep", sw->sweep, "Sweep file (e.g. sweeps/theta2B_encoder.yaml)")
       ->required();
-  sweep->add_option("--jobs", sw->jobs, "Parallel runs on this machine")
-      ->default_str("1")
+  sweep->add_option("--jobs", sw->jobs, "Parallel runs on this machine (default: its cores)")
+      ->default_str(std::to_string(DefaultJobs()))
       ->check(CLI::Range(1, 256));
   sweep
       ->add_option("--shard", sw->shard,
