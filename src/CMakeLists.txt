@@ -23,7 +23,10 @@ add_library(spmtwin_kin
   trajectory/hand_trajectory.cc
 )
 add_library(spmtwin::kin ALIAS spmtwin_kin)
-target_include_directories(spmtwin_kin PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(spmtwin_kin PUBLIC Eigen3::Eigen PRIVATE spmtwin_warnings)
+target_include_directories(spmtwin_kin PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                              $<INSTALL_INTERFACE:include/spmtwin>)
+set_target_properties(spmtwin_kin PROPERTIES EXPORT_NAME kinematics)
+add_library(spmtwin::kinematics ALIAS spmtwin_kin)
+target_link_libraries(spmtwin_kin PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:spmtwin_warnings>)
 # errno is never read: let sqrt compile to one instruction.
 target_compile_options(spmtwin_kin PRIVATE -fno-math-errno)

@@ -111,3 +111,8 @@ target_compile_definitions(fuzz_readers PRIVATE SPMTWIN_SOURCE_DIR="${PROJECT_SO
                            FUZZ_FINDINGS_DIR="${CMAKE_CURRENT_BINARY_DIR}/fuzz_findings")
 add_test(NAME fuzz_readers COMMAND fuzz_readers 2026 60)
 set_tests_properties(fuzz_readers PROPERTIES TIMEOUT 300)
+
+# The CMake package: install, an external consumer, a plugin against the install, and the
+# kinematics alone without MuJoCo (tests/install_tree.sh).
+add_test(NAME install_tree COMMAND ${PROJECT_SOURCE_DIR}/tests/install_tree.sh ${CMAKE_BINARY_DIR} ${CMAKE_GENERATOR})
+set_tests_properties(install_tree PROPERTIES TIMEOUT 600)

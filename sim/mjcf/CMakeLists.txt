@@ -6,4 +6,5 @@ add_library(spmtwin_mjcf
   slave_mjcf.cc
 )
 add_library(spmtwin::mjcf ALIAS spmtwin_mjcf)
-target_link_libraries(spmtwin_mjcf PUBLIC spmtwin::kin PRIVATE fmt::fmt spmtwin_warnings)
+target_link_libraries(spmtwin_mjcf PUBLIC spmtwin::kin PRIVATE fmt::fmt $<BUILD_INTERFACE:spmtwin_warnings>)
+set_target_properties(spmtwin_mjcf PROPERTIES EXPORT_NAME mjcf)
