@@ -18,8 +18,15 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The static libraries also go into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# Debian's Python (with numpy, matplotlib, pytest, pybind11 from scripts/setup.sh), not a
+# pyenv or venv interpreter earlier on PATH; -DPython3_EXECUTABLE=... overrides it.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter (Debian's)")
+endif()
 if(SPMTWIN_WITH_MUJOCO)
   find_package(yaml-cpp REQUIRED)
   find_package(fmt REQUIRED)
@@ -43,6 +50,7 @@ if(SPMTWIN_WITH_MUJOCO)
   add_subdirectory(sim)
   add_subdirectory(studies)
   add_subdirectory(apps)
+  add_subdirectory(python)
 endif()
 
 # cmake --install: libraries, headers, the program, the models, spmtwinConfig.cmake.

@@ -9,10 +9,12 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <benchmark/benchmark.h>
 #include <unsupported/Eigen/Polynomials>
 
 #include "src/fkm/classic_fkm.h"
+#include "src/fkm/fkm_solver.h"
 #include "src/fkm/improved_fkm.h"
 #include "src/fkm/serial_fkm.h"
 #include "src/master/master_ikm.h"
@@ -105,6 +107,24 @@ void BM_ClassicFkmTracking(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_ClassicFkmTracking);
+
+// The one entry point (FkmSolver: input checks, status, the method), as a program or the
+// Python bindings call it, and the rotation turned into a quaternion as the bindings return
+// it: what python/bench_fkm.py compares spmtwin.fkm with.
+void BM_FkmSolver(benchmark::State& state) {
+  const FkmMethod method = static_cast<FkmMethod>(state.range(0));
+  FkmSolver solver(MasterGeometry::Default(), method);
+  const auto& inputs = RandomInputs();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const FkmResult result = solver.Solve(inputs[i]);
+    Eigen::Quaterniond q(result.R_0E);
+    benchmark::DoNotOptimize(q);
+    i = (i + 1) & (kPoses - 1);
+  }
+  state.SetLabel(std::string(MethodName(method)));
+}
+BENCHMARK(BM_FkmSolver)->Arg(0)->Arg(1)->Arg(2);
 
 // Baseline: the same polynomial, its roots from the eigenvalues of the companion matrix.
 ClassicFkmResult ClassicFkmEigenBaseline(const MasterGeometry& geometry, const BaseAngles& base) {

@@ -12,6 +12,7 @@ packages=(
   libosmesa6-dev libpng-dev                      # offscreen rendering, PNG output
   libgtest-dev libgmock-dev libbenchmark-dev     # tests and benchmarks
   python3-matplotlib python3-numpy python3-scipy  # plots from the CSV outputs; the fit of the paper_device preset
+  pybind11-dev python3-pybind11 python3-dev python3-pytest  # python/: the bindings and their tests
   parallel                                       # GNU parallel: sweeps over local jobs or ssh hosts
   slurmctld slurmd slurm-client munge            # Slurm: the sweep scripts' one-node test cluster
 )

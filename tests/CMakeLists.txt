@@ -116,3 +116,12 @@ set_tests_properties(fuzz_readers PROPERTIES TIMEOUT 300)
 # kinematics alone without MuJoCo (tests/install_tree.sh).
 add_test(NAME install_tree COMMAND ${PROJECT_SOURCE_DIR}/tests/install_tree.sh ${CMAKE_BINARY_DIR} ${CMAKE_GENERATOR})
 set_tests_properties(install_tree PROPERTIES TIMEOUT 600)
+
+# The Python module's tests (pytest), when it is built.
+if(TARGET spmtwin_python)
+  add_test(NAME python_tests COMMAND Python3::Interpreter -m pytest -q -p no:cacheprovider
+                                     ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_tests PROPERTIES ENVIRONMENT
+    "PYTHONPATH=$<TARGET_FILE_DIR:spmtwin_python>;SPMTWIN_SOURCE_DIR=${PROJECT_SOURCE_DIR};SPMTWIN_CLI=$<TARGET_FILE:spmtwin>"
+    TIMEOUT 300)
+endif()

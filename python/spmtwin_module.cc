@@ -1,0 +1,281 @@
+// Python bindings (pybind11, numpy arrays in and out): `import spmtwin`.
+//   g = spmtwin.Geometry()                      the default device (docs/CONVENTIONS.md)
+//   g = spmtwin.Geometry.from_file("dev.yaml")  a geometry file
+//   q, status = spmtwin.ikm(g, quaternions)     N x 4 (w, x, y, z) -> N x 11 model angles
+//                                               (status: int8 codes, spmtwin.STATUS[code] the name)
+//   quat, status = spmtwin.fkm(g, "classic", joints, track=False)   N x 11 -> N x 4
+//   J, dexterity, status = spmtwin.jacobian(g, quaternions)         N x 3 x 3, N
+//   summary = spmtwin.run_scenario("sim/scenarios/default.yaml", out="out/x")   (a dict)
+//   log = spmtwin.load_log("out/x/log.csv")     {column: numpy array (or list of str)}
+// Angles in rad; joint columns in the order of spmtwin.JOINTS (t1A ... t3C). Wrong shapes,
+// dtypes, non-finite values or an invalid geometry raise ValueError naming the argument; a
+// pose that fails has NaN values with its status beside it (never a NaN alone).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "io/csv_table.h"
+#include "io/geometry_file.h"
+#include "io/input_error.h"
+#include "sim/runner/scenario_runner.h"
+#include "src/core/joint_angles.h"
+#include "src/fkm/fkm_solver.h"
+#include "src/master/master_ikm.h"
+#include "src/master/master_jacobian.h"
+#include "src/math/rotation.h"
+
+namespace py = pybind11;
+using spmtwin::kin::MasterGeometry;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style>;
+
+// A float64 N x columns array from `object`, or ValueError naming `name`.
+Array Matrix(const py::object& object, const char* name, py::ssize_t columns) {
+  if (!py::isinstance<py::array>(object))
+    throw py::value_error(std::string(name) + ": expected a numpy array");
+  const py::array array = py::reinterpret_borrow<py::array>(object);
+  if (array.dtype().kind() != 'f' && array.dtype().kind() != 'i')
+    throw py::value_error(std::string(name) + ": expected a numeric (float) array, got dtype " +
+                          std::string(py::str(array.dtype())));
+  const Array a = Array::ensure(array);
+  if (a.ndim() != 2 || a.shape(1) != columns)
+    throw py::value_error(std::string(name) + ": expected an N x " + std::to_string(columns) +
+                          " array");
+  const double* data = a.data();
+  for (py::ssize_t i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(data[i]))
+      throw py::value_error(std::string(name) + ": row " + std::to_string(i / columns) +
+                            " holds a non-finite value");
+  }
+  return a;
+}
+
+Eigen::Matrix3d RotationOfRow(const double* q, py::ssize_t row) {
+  const Eigen::Quaterniond quaternion(q[0], q[1], q[2], q[3]);
+  const double norm = quaternion.norm();
+  if (std::abs(norm - 1.0) > 1e-6)
+    throw py::value_error("quaternions: row " + std::to_string(row) +
+                          " is not a unit quaternion (norm " + std::to_string(norm) + ")");
+  return quaternion.normalized().toRotationMatrix();
+}
+
+// Statuses as an int8 array of codes: spmtwin.STATUS[code] is the name ("ok", ...).
+py::array_t<std::int8_t> Statuses(const std::vector<spmtwin::kin::SolveStatus>& statuses) {
+  py::array_t<std::int8_t> out(static_cast<py::ssize_t>(statuses.size()));
+  std::int8_t* codes = out.mutable_data();
+  for (std::size_t i = 0; i < statuses.size(); ++i)
+    codes[i] = static_cast<std::int8_t>(statuses[i]);
+  return out;
+}
+
+MasterGeometry GeometryFromFile(const std::string& path) {
+  try {
+    return spmtwin::io::LoadMasterGeometry(path);
+  } catch (const std::exception& error) {
+    throw py::value_error(error.what());
+  }
+}
+
+py::tuple Ikm(const MasterGeometry& geometry, const py::object& quaternions) {
+  const Array q = Matrix(quaternions, "quaternions", 4);
+  const py::ssize_t n = q.shape(0);
+  Array joints({n, static_cast<py::ssize_t>(spmtwin::kin::kMasterJointCount)});
+  std::vector<spmtwin::kin::SolveStatus> statuses;
+  double* out = joints.mutable_data();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const spmtwin::kin::IkmResult r =
+        spmtwin::kin::InverseKinematics(geometry, RotationOfRow(q.data() + 4 * i, i));
+    const spmtwin::kin::MasterJointArray a = spmtwin::kin::ToArray(r.q);
+    for (std::size_t j = 0; j < a.size(); ++j)
+      out[i * static_cast<py::ssize_t>(a.size()) + static_cast<py::ssize_t>(j)] =
+          spmtwin::kin::HasValue(r.status) ? a[j] : NAN;
+    statuses.push_back(r.status);
+  }
+  return py::make_tuple(joints, Statuses(statuses));
+}
+
+py::tuple Fkm(const MasterGeometry& geometry, const std::string& method_name,
+              const py::object& joints, bool track) {
+  const std::optional<spmtwin::kin::FkmMethod> method = spmtwin::kin::ParseFkmMethod(method_name);
+  if (!method)
+    throw py::value_error("method: unknown method '" + method_name + "' (" +
+                          spmtwin::kin::FkmMethodNames() + ")");
+  const auto columns = static_cast<py::ssize_t>(spmtwin::kin::kMasterJointCount);
+  const Array q = Matrix(joints, "joints", columns);
+  const py::ssize_t n = q.shape(0);
+  spmtwin::kin::FkmSolverOptions options;
+  options.tracking = track;
+  spmtwin::kin::FkmSolver solver(geometry, *method, options);
+  // Only the method's own inputs are read (the other columns may hold anything finite).
+  const std::span<const spmtwin::kin::MasterJoint> inputs = spmtwin::kin::FkmInputs(*method);
+  Array quaternions({n, py::ssize_t{4}});
+  py::array_t<std::int8_t> codes(n);
+  double* out = quaternions.mutable_data();
+  std::int8_t* status = codes.mutable_data();
+  const double* in = q.data();
+  {
+    py::gil_scoped_release release;  // pure C++ from here: other Python threads may run
+    spmtwin::kin::MasterJointArray a{};
+    for (py::ssize_t i = 0; i < n; ++i) {
+      for (spmtwin::kin::MasterJoint joint : inputs) {
+        const std::size_t j = spmtwin::kin::Index(joint);
+        a[j] = in[i * columns + static_cast<py::ssize_t>(j)];
+      }
+      const spmtwin::kin::FkmResult r = solver.Solve(spmtwin::kin::FromArray(a));
+      status[i] = static_cast<std::int8_t>(r.status);
+      double* row = out + 4 * i;
+      if (spmtwin::kin::HasValue(r.status)) {
+        Eigen::Quaterniond c(r.R_0E);
+        if (c.w() < 0.0) c.coeffs() = -c.coeffs();  // w >= 0, as in the files
+        row[0] = c.w(), row[1] = c.x(), row[2] = c.y(), row[3] = c.z();
+      } else {
+        row[0] = row[1] = row[2] = row[3] = NAN;
+      }
+    }
+  }
+  return py::make_tuple(quaternions, codes);
+}
+
+py::tuple Jacobian(const MasterGeometry& geometry, const py::object& quaternions) {
+  const Array q = Matrix(quaternions, "quaternions", 4);
+  const py::ssize_t n = q.shape(0);
+  Array jacobians({n, py::ssize_t{3}, py::ssize_t{3}});
+  Array dexterity({n});
+  std::vector<spmtwin::kin::SolveStatus> statuses;
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const Eigen::Matrix3d R = RotationOfRow(q.data() + 4 * i, i);
+    const spmtwin::kin::IkmResult ik = spmtwin::kin::InverseKinematics(geometry, R);
+    spmtwin::kin::MasterJacobian jac;
+    jac.status = ik.status;
+    if (spmtwin::kin::HasValue(ik.status))
+      jac = spmtwin::kin::ComputeJacobian(geometry, R, spmtwin::kin::BaseAnglesOf(ik.q));
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        jacobians.mutable_at(i, r, c) = spmtwin::kin::HasValue(jac.status) ? jac.J(r, c) : NAN;
+    dexterity.mutable_at(i) = spmtwin::kin::HasValue(jac.status) ? jac.dexterity : NAN;
+    statuses.push_back(jac.status);
+  }
+  return py::make_tuple(jacobians, dexterity, Statuses(statuses));
+}
+
+py::object RunScenario(const std::string& path, const std::string& out) {
+  spmtwin::io::Scenario scenario;
+  try {
+    scenario = spmtwin::sim::LoadScenario(path);
+  } catch (const spmtwin::io::InputError& error) {
+    throw py::value_error(error.what());
+  }
+  spmtwin::sim::RunSummary summary;
+  {
+    py::gil_scoped_release release;
+    summary = spmtwin::sim::RunScenario(scenario, out.empty() ? scenario.output_dir : out, nullptr);
+  }
+  return py::module_::import("json").attr("loads")(summary.json.dump());
+}
+
+// log.csv as a dict of columns: numbers as float64 arrays (NaN where the log says nan),
+// text columns (statuses) as lists of str. ValueError for a missing or malformed file.
+py::dict LoadLog(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw py::value_error(path + ": cannot open the file");
+  std::vector<std::vector<std::string>> cells;
+  std::vector<std::string> header;
+  try {
+    spmtwin::io::CsvReader csv(in, path);
+    header = csv.header();
+    cells.resize(header.size());
+    while (csv.Next()) {
+      for (std::size_t c = 0; c < header.size(); ++c)
+        cells[c].push_back(csv.Text(static_cast<int>(c)));
+    }
+  } catch (const spmtwin::io::InputError& error) {
+    throw py::value_error(error.what());
+  }
+  py::dict columns;
+  for (std::size_t c = 0; c < header.size(); ++c) {
+    std::vector<double> numbers;
+    bool numeric = true;
+    for (const std::string& text : cells[c]) {
+      if (text == "nan") {
+        numbers.push_back(NAN);
+        continue;
+      }
+      char* end = nullptr;
+      const double value = std::strtod(text.c_str(), &end);
+      if (text.empty() || end != text.c_str() + text.size()) {
+        numeric = false;
+        break;
+      }
+      numbers.push_back(value);
+    }
+    if (numeric) {
+      Array array(static_cast<py::ssize_t>(numbers.size()));
+      std::copy(numbers.begin(), numbers.end(), array.mutable_data());
+      columns[py::str(header[c])] = array;
+    } else {
+      columns[py::str(header[c])] = py::cast(cells[c]);
+    }
+  }
+  return columns;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(spmtwin, m) {
+  m.doc() = "spmtwin: the special SPM master's kinematics and the MuJoCo twin (angles in rad)";
+  py::list joints;
+  for (const char* name : spmtwin::kin::kMasterJointColumns) joints.append(name);
+  m.attr("JOINTS") = joints;
+  py::list names;  // in the order of the codes the calls return
+  for (spmtwin::kin::SolveStatus status :
+       {spmtwin::kin::SolveStatus::kOk, spmtwin::kin::SolveStatus::kLimited,
+        spmtwin::kin::SolveStatus::kNearSingular, spmtwin::kin::SolveStatus::kNoRealRoot,
+        spmtwin::kin::SolveStatus::kUnreachable, spmtwin::kin::SolveStatus::kInvalidInput}) {
+    if (static_cast<py::ssize_t>(status) != py::len(names))
+      throw std::logic_error("spmtwin: the status codes are not 0, 1, 2, ...");
+    names.append(std::string(spmtwin::kin::ToString(status)));
+  }
+  m.attr("STATUS") = names;
+  py::class_<MasterGeometry>(m, "Geometry", "The master's geometry (validated)")
+      .def(py::init([] { return MasterGeometry::Default(); }), "The default device")
+      .def_static("from_file", &GeometryFromFile, py::arg("path"),
+                  "A geometry YAML file (ValueError naming the file, line and key if bad)")
+      .def_property_readonly("home_joints", [](const MasterGeometry& g) {
+        const spmtwin::kin::MasterJointArray a = spmtwin::kin::ToArray(g.home_joint_angles());
+        Array out({static_cast<py::ssize_t>(a.size())});
+        for (std::size_t i = 0; i < a.size(); ++i)
+          out.mutable_at(static_cast<py::ssize_t>(i)) = a[i];
+        return out;
+      });
+  m.def(
+      "ikm", &Ikm, py::arg("geometry"), py::arg("quaternions"),
+      "Inverse kinematics: N x 4 unit quaternions (w, x, y, z) -> (N x 11 joint angles, statuses)");
+  m.def(
+      "fkm", &Fkm, py::arg("geometry"), py::arg("method"), py::arg("joints"),
+      py::arg("track") = false,
+      "A forward model (classic, improved, serial) over N x 11 joint angles (the method reads its "
+      "own inputs) -> (N x 4 quaternions with w >= 0, statuses); track: rows seeded by the "
+      "previous");
+  m.def("jacobian", &Jacobian, py::arg("geometry"), py::arg("quaternions"),
+        "J = A^-1 B (omega = J thetadot) and the dexterity at N orientations -> (N x 3 x 3, N, "
+        "statuses)");
+  m.def(
+      "load_log", &LoadLog, py::arg("path"),
+      "A run's log.csv as a dict: each numeric column a float64 array, text columns lists of str");
+  m.def("run_scenario", &RunScenario, py::arg("path"), py::arg("out") = "",
+        "Runs a scenario file (outputs in `out`, default the scenario's); returns summary.json as "
+        "a dict");
+}

@@ -1,0 +1,144 @@
+"""The Python bindings against the reference values and the C++ command line; bad input
+raises ValueError naming the argument. Run by ctest (python_tests) with PYTHONPATH at the
+built module."""
+import csv
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+import spmtwin
+
+OK = spmtwin.STATUS.index("ok")
+
+
+def names(codes):
+    return [spmtwin.STATUS[c] for c in codes]
+
+SOURCE = os.environ.get("SPMTWIN_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+POSES = os.path.join(SOURCE, "tests", "data", "master_poses.csv")
+
+
+def reference():
+    with open(POSES, newline="") as f:
+        rows = list(csv.DictReader(f))
+    quats = np.array([[float(r[k]) for k in ("qw", "qx", "qy", "qz")] for r in rows])
+    joints = np.full((len(rows), len(spmtwin.JOINTS)), np.nan)
+    for i, r in enumerate(rows):
+        for j, name in enumerate(spmtwin.JOINTS):
+            if name in r:
+                joints[i, j] = float(r[name])
+    dexterity = np.array([float(r["dexterity"]) for r in rows])
+    return quats, joints, dexterity
+
+
+def angle_between(q1, q2):
+    """The rotation angle between rows of unit quaternions, robust near 0 (atan2, not acos)."""
+    q1 = q1 / np.linalg.norm(q1, axis=1, keepdims=True)
+    q2 = q2 / np.linalg.norm(q2, axis=1, keepdims=True)
+    sign = np.where(np.sum(q1 * q2, axis=1) < 0.0, -1.0, 1.0)[:, None]
+    return 2.0 * np.arctan2(np.linalg.norm(q1 - sign * q2, axis=1), np.linalg.norm(q1 + sign * q2, axis=1))
+
+
+def test_ikm_reproduces_the_reference_joint_angles():
+    quats, joints, _ = reference()
+    q, status = spmtwin.ikm(spmtwin.Geometry(), quats)
+    assert status.dtype == np.int8 and np.all(status == OK)
+    known = ~np.isnan(joints)
+    wrapped = np.angle(np.exp(1j * (q[known] - joints[known])))
+    assert np.max(np.abs(wrapped)) < 1e-9
+
+
+@pytest.mark.parametrize("method", ["classic", "improved", "serial"])
+def test_every_forward_model_reproduces_the_reference_poses(method):
+    quats, _, _ = reference()
+    geometry = spmtwin.Geometry()
+    joints, _ = spmtwin.ikm(geometry, quats)
+    solved, status = spmtwin.fkm(geometry, method, joints)
+    assert all(s in ("ok", "near_singular") for s in names(status))
+    assert np.max(angle_between(solved, quats)) < 1e-9
+    assert np.all(solved[:, 0] >= 0.0)  # w >= 0, as in the files
+
+
+def test_fkm_equals_the_command_line_to_1e_12():
+    quats, _, _ = reference()
+    geometry = spmtwin.Geometry()
+    joints, _ = spmtwin.ikm(geometry, quats)
+    solved, _ = spmtwin.fkm(geometry, "classic", joints, track=True)
+    cli = os.environ.get("SPMTWIN_CLI")
+    if cli is None:
+        pytest.fail("SPMTWIN_CLI is not set (ctest sets it to the spmtwin program)")
+    out = subprocess.run([cli, "fkm", "--method", "classic", "--track", "--in", POSES],
+                         capture_output=True, text=True, check=True).stdout.splitlines()
+    rows = list(csv.DictReader(out))
+    from_cli = np.array([[float(r[k]) for k in ("qw", "qx", "qy", "qz")] for r in rows])
+    assert np.max(angle_between(solved, from_cli)) < 1e-12
+
+
+def test_jacobian_and_dexterity_match_the_reference():
+    quats, _, dexterity = reference()
+    J, eta, status = spmtwin.jacobian(spmtwin.Geometry(), quats)
+    assert J.shape == (len(quats), 3, 3)
+    assert np.all(status == OK)
+    assert np.max(np.abs(eta - dexterity)) < 1e-9
+
+
+def test_a_failed_pose_has_nan_beside_its_status():
+    geometry = spmtwin.Geometry()
+    joints = np.tile(geometry.home_joints, (2, 1))
+    joints[1, 5] += 3.0  # theta1B far off: no assembly
+    solved, status = spmtwin.fkm(geometry, "classic", joints)
+    assert status[0] == OK
+    if names(status)[1] not in ("ok", "near_singular"):
+        assert np.all(np.isnan(solved[1]))
+
+
+@pytest.mark.parametrize("call, argument", [
+    (lambda g: spmtwin.fkm(g, "classic", np.zeros((3, 4))), "joints: expected an N x 11"),
+    (lambda g: spmtwin.fkm(g, "classic", np.zeros(11)), "joints: expected an N x 11"),
+    (lambda g: spmtwin.fkm(g, "classic", [[0.0] * 11]), "joints: expected a numpy array"),
+    (lambda g: spmtwin.fkm(g, "classic", np.array([["a"] * 11])), "joints: expected a numeric"),
+    (lambda g: spmtwin.fkm(g, "classic", np.full((1, 11), np.nan)), "joints: row 0 holds a non-finite"),
+    (lambda g: spmtwin.fkm(g, "magic", np.zeros((1, 11))), "method: unknown method 'magic'"),
+    (lambda g: spmtwin.ikm(g, np.array([[2.0, 0, 0, 0]])), "quaternions: row 0 is not a unit"),
+    (lambda g: spmtwin.jacobian(g, np.zeros((2, 3))), "quaternions: expected an N x 4"),
+])
+def test_bad_input_raises_value_error_naming_the_argument(call, argument):
+    with pytest.raises(ValueError, match=argument.replace("(", r"\(")):
+        call(spmtwin.Geometry())
+
+
+def test_a_bad_geometry_file_raises_value_error(tmp_path):
+    default = open(os.path.join(SOURCE, "models", "master_default.yaml")).read()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(default.replace("alpha_deg: 40", "alpha_deg: 400"))
+    assert "alpha_deg: 400" in bad.read_text()
+    with pytest.raises(ValueError, match="alpha"):
+        spmtwin.Geometry.from_file(str(bad))
+
+
+def test_run_scenario_returns_the_summary(tmp_path):
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text(f"duration_s: 0.2\nmodel: {SOURCE}/models/master.xml\n"
+                        "hand: {kind: random, seed: 1, segment_s: 0.2}\n")
+    summary = spmtwin.run_scenario(str(scenario), out=str(tmp_path / "out"))
+    assert summary["status"] == "ok"
+    assert summary["ticks"] == 200
+    assert json.load(open(tmp_path / "out" / "summary.json"))["ticks"] == 200
+    log = spmtwin.load_log(str(tmp_path / "out" / "log.csv"))
+    assert log["time_s"].dtype == np.float64 and len(log["time_s"]) == 200
+    assert np.all(np.diff(log["time_s"]) > 0)
+    assert set(log["classic_status"]) <= set(spmtwin.STATUS)
+    # The readings under the names spmtwin.fkm takes: the log replays through the bindings.
+    joints = np.stack([log[name] for name in spmtwin.JOINTS], axis=1)
+    solved, _ = spmtwin.fkm(spmtwin.Geometry(), "serial", joints)
+    logged = np.stack([log["serial_" + c] for c in ("qw", "qx", "qy", "qz")], axis=1)
+    assert np.max(angle_between(solved, logged)) < 1e-12
+    with pytest.raises(ValueError, match="cannot open"):
+        spmtwin.load_log(str(tmp_path / "none.csv"))
+    with pytest.raises(ValueError, match="duration_s"):
+        bad = tmp_path / "bad.yaml"
+        bad.write_text("duration_s: -1\n")
+        spmtwin.run_scenario(str(bad))
