@@ -8,6 +8,7 @@ project(spmtwin VERSION 0.1.0 LANGUAGES CXX)
 option(SPMTWIN_WITH_MUJOCO "Build the MuJoCo twin (sim/, render/, apps/); OFF builds and installs only the kinematics (src/, Eigen only)" ON)
 option(SPMTWIN_BUILD_TESTS "Build the GoogleTest suite (needs SPMTWIN_WITH_MUJOCO)" ON)
 option(SPMTWIN_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(SPMTWIN_BUILD_PYTHON "Build the Python module (python/, needs pybind11)" ON)
 option(SPMTWIN_WERROR "Treat warnings in spmtwin's own code as errors (CI)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -50,7 +51,9 @@ if(SPMTWIN_WITH_MUJOCO)
   add_subdirectory(sim)
   add_subdirectory(studies)
   add_subdirectory(apps)
-  add_subdirectory(python)
+  if(SPMTWIN_BUILD_PYTHON)
+    add_subdirectory(python)
+  endif()
 endif()
 
 # cmake --install: libraries, headers, the program, the models, spmtwinConfig.cmake.
