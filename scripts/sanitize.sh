@@ -9,8 +9,10 @@ flags="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=al
 # Not here: the Python module (an instrumented library cannot load into Debian's uninstrumented
 # python3) and the install test (its external projects link the instrumented libraries
 # without the sanitizers); both run in build/.
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPMTWIN_BUILD_BENCH=OFF -DSPMTWIN_BUILD_PYTHON=OFF \
-  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
+# -O1 -g1 (line tables only): the instrumented build compiles in about half the time of
+# RelWithDebInfo (-O2 -g), and the reports still name file and line.
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=None -DSPMTWIN_BUILD_BENCH=OFF -DSPMTWIN_BUILD_PYTHON=OFF \
+  -DCMAKE_CXX_FLAGS="$flags -O1 -g1" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
   -DCMAKE_MODULE_LINKER_FLAGS="$flags" >/dev/null
 cmake --build build-asan --parallel "$(nproc)"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
