@@ -111,30 +111,7 @@ AsBuiltDevice::AsBuiltDevice(const MasterGeometry& nominal, const AsBuiltErrors&
 IkmResult AsBuiltDevice::InverseKinematics(const Eigen::Matrix3d& R_0E) const {
   // Each leg through its own geometry alone: another leg's reach in that geometry is no
   // concern of this leg's.
-  IkmResult result;
-  MasterJointArray nan;
-  nan.fill(std::numeric_limits<double>::quiet_NaN());
-  result.q = FromArray(nan);
-  if (!R_0E.allFinite()) return result;  // kInvalidInput
-  MasterJointAngles q;
-  const struct {
-    Leg leg;
-    SolveStatus status;
-  } legs[] = {
-      {Leg::kA, UruLegInverse(leg_A_, R_0E, q.leg_A)},
-      {Leg::kB, RrrLegInverse(leg_B_, Leg::kB, R_0E, q.leg_B)},
-      {Leg::kC, RrrLegInverse(leg_C_, Leg::kC, R_0E, q.leg_C)},
-  };
-  for (const auto& leg : legs) {
-    if (leg.status != SolveStatus::kOk) {
-      result.status = leg.status;
-      result.failed_leg = leg.leg;
-      return result;  // q stays NaN
-    }
-  }
-  result.status = SolveStatus::kOk;
-  result.q = q;
-  return result;
+  return InverseKinematicsPerLeg(leg_A_, leg_B_, leg_C_, R_0E);
 }
 
 std::string GeometryFingerprint(const MasterGeometryParams& p) {

@@ -91,7 +91,8 @@ SolveStatus RrrLegInverse(const MasterGeometry& geometry, Leg k, const Eigen::Ma
   return SolveStatus::kOk;
 }
 
-IkmResult InverseKinematics(const MasterGeometry& geometry, const Eigen::Matrix3d& R_0E) {
+IkmResult InverseKinematicsPerLeg(const MasterGeometry& leg_A, const MasterGeometry& leg_B,
+                                  const MasterGeometry& leg_C, const Eigen::Matrix3d& R_0E) {
   IkmResult result;
   result.q = NaNAngles();
   if (!R_0E.allFinite()) return result;  // kInvalidInput
@@ -101,20 +102,24 @@ IkmResult InverseKinematics(const MasterGeometry& geometry, const Eigen::Matrix3
     Leg leg;
     SolveStatus status;
   } legs[] = {
-      {Leg::kA, UruLegInverse(geometry, R_0E, q.leg_A)},
-      {Leg::kB, RrrLegInverse(geometry, Leg::kB, R_0E, q.leg_B)},
-      {Leg::kC, RrrLegInverse(geometry, Leg::kC, R_0E, q.leg_C)},
+      {Leg::kA, UruLegInverse(leg_A, R_0E, q.leg_A)},
+      {Leg::kB, RrrLegInverse(leg_B, Leg::kB, R_0E, q.leg_B)},
+      {Leg::kC, RrrLegInverse(leg_C, Leg::kC, R_0E, q.leg_C)},
   };
   for (const auto& leg : legs) {
     if (leg.status != SolveStatus::kOk) {
       result.status = leg.status;
       result.failed_leg = leg.leg;
-      return result;
+      return result;  // q stays NaN
     }
   }
   result.status = SolveStatus::kOk;
   result.q = q;
   return result;
+}
+
+IkmResult InverseKinematics(const MasterGeometry& geometry, const Eigen::Matrix3d& R_0E) {
+  return InverseKinematicsPerLeg(geometry, geometry, geometry, R_0E);
 }
 
 UruJointCentres UruJointCentresOf(const MasterGeometry& geometry, const UruLegAngles& leg_A) {

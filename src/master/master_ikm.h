@@ -32,6 +32,10 @@ struct IkmResult {
 // when Z5A is vertical (theta1A undefined) or when leg A's planar chain cannot close;
 // with kInvalidInput when R_0E is not finite.
 IkmResult InverseKinematics(const MasterGeometry& geometry, const Eigen::Matrix3d& R_0E);
+// The same with each leg solved through its own geometry (a device as built: leg k's
+// angles from `leg_k` alone); InverseKinematics(g, R) is this with g for every leg.
+IkmResult InverseKinematicsPerLeg(const MasterGeometry& leg_A, const MasterGeometry& leg_B,
+                                  const MasterGeometry& leg_C, const Eigen::Matrix3d& R_0E);
 
 // Inverse kinematics of one RRR leg (k = B or C) in the device's working mode.
 // Returns kOk or kUnreachable; `angles` is written only on kOk.
