@@ -11,7 +11,6 @@
 #include <map>
 #include <mutex>
 #include <set>
-#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -20,6 +19,7 @@
 #include "io/output_folder.h"
 #include "io/stop_request.h"
 #include "sim/runner/scenario_runner.h"
+#include "studies/worker_threads.h"
 
 namespace spmtwin::studies {
 
@@ -109,9 +109,7 @@ class ShardRun {
     }
     finished_ = done_.size();
     writer_ = std::make_unique<io::MonteCarloCsvWriter>(file_, campaign_, resuming);
-    std::vector<std::thread> threads;
-    for (int j = 0; j < std::max(1, plan_.jobs); ++j) threads.emplace_back([this] { Work(); });
-    for (std::thread& t : threads) t.join();
+    RunOnThreads(plan_.jobs, [this] { Work(); });
     if (write_error_) std::rethrow_exception(write_error_);
     writer_->Commit();
     if (interrupted_ || io::StopRequested()) {
