@@ -35,6 +35,7 @@ SlaveForceSensing::SlaveForceSensing(const mjModel* m) {
   for (std::size_t i = 0; i < dof_.size(); ++i)
     dof_[i] = m->jnt_dofadr[RequireId(m, mjOBJ_JOINT, names::kSlaveJoints[i])];
   wrist_mass_kg_ = m->body_subtreemass[wrist_body_];
+  jacp_.resize(3 * static_cast<std::size_t>(m->nv));
   rcm_ = At(m->body_pos + 3 * RequireId(m, mjOBJ_BODY, names::kSlaveFirstLink));
 }
 
@@ -83,17 +84,13 @@ SlaveForceReadings SlaveForceSensing::Read(const mjModel* m, const mjData* d) co
   r.sensor.moment_rcm_Nm = moment_site + (p_site - rcm_).cross(r.sensor.force_N);
 
   // The servos' estimate: what the joints' efforts do not explain by gravity and damping.
-  Eigen::Matrix<double, 3, Eigen::Dynamic> jacp(3, m->nv);
-  {
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rowmajor(3, m->nv);
-    mj_jacSite(m, d, rowmajor.data(), nullptr, tip_site_);
-    jacp = rowmajor;
-  }
+  mj_jacSite(m, d, jacp_.data(), nullptr, tip_site_);  // 3 x nv, row-major
   Eigen::Matrix<double, 3, 4> J;  // the tip's position over q1, q2, q3, insertion
   Eigen::Vector4d tau;
   for (std::size_t i = 0; i < dof_.size(); ++i) {
     const int v = dof_[i];
-    J.col(static_cast<Eigen::Index>(i)) = jacp.col(v);
+    for (int row = 0; row < 3; ++row)
+      J(row, static_cast<Eigen::Index>(i)) = jacp_[static_cast<std::size_t>(row * m->nv + v)];
     tau(static_cast<Eigen::Index>(i)) = d->qfrc_bias[v] - d->qfrc_actuator[v] - d->qfrc_passive[v];
   }
   // J^T F = tau in the least-squares sense (J J^T is regular while the tip is off the RCM).

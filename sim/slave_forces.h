@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
@@ -54,8 +55,9 @@ class SlaveForceSensing {
   int instrument_body_ = -1, wrist_body_ = -1, tissue_geom_ = -1, tip_site_ = -1, ft_site_ = -1,
       force_sensor_ = -1, torque_sensor_ = -1, tissue_joint_ = -1, tissue_sensor_ = -1;
   static constexpr double kMinLeverForEstimate_m = 1e-3;
-  std::array<int, 4> dof_{};    // q1, q2, q3, insertion
-  double wrist_mass_kg_ = 0.0;  // the wrist's subtree (the wrist and the jaws)
+  std::array<int, 4> dof_{};          // q1, q2, q3, insertion
+  mutable std::vector<mjtNum> jacp_;  // the tip's Jacobian (Read's scratch: no allocation per step)
+  double wrist_mass_kg_ = 0.0;        // the wrist's subtree (the wrist and the jaws)
   Eigen::Vector3d rcm_ = Eigen::Vector3d::Zero();
 };
 

@@ -315,15 +315,12 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
   // The slave's wrench, sent back; the master renders what has arrived.
   if (slave_forces_ != nullptr) {
     const SlaveForceReadings& f = *slave_forces_;
-    const SlaveWrench& w = options_.haptics.source == FeedbackSource::kSensor ? f.sensor
-                           : options_.haptics.source == FeedbackSource::kServoEstimate
-                               ? f.servo_estimate
-                               : f.contact;
     const Eigen::Vector3d axis = simulated.R_ST.col(2);  // the instrument, into the patient
+    const Eigen::Vector4d measured = MeasuredEffort(simulated);
     // The slave port books the motion the servos were sent, against the measured effort.
-    const Eigen::Vector4d flow = SlaveFlow(previous_pose, slave_.Forward(now.command.q));
-    slave_port_.Account(MeasuredEffort(simulated), flow, arrived.in_J, control_period_s_);
-    to_master_.Push(tick.time_s, {w.moment_rcm_Nm, w.force_N.dot(axis), slave_port_.in_J()});
+    const Eigen::Vector4d flow = SlaveFlow(previous_pose, now.commanded);
+    slave_port_.Account(measured, flow, arrived.in_J, control_period_s_);
+    to_master_.Push(tick.time_s, {measured.head<3>(), measured(3), slave_port_.in_J()});
     now.environment_moment_S_Nm = f.contact.moment_rcm_Nm;
     now.environment_axial_N = f.contact.force_N.dot(axis);
   }
