@@ -17,6 +17,7 @@ add_library(spmtwin_io
   sweep_file.cc
   sweep_csv.cc
   build_info.cc
+  video_encoder.cc
   ${CMAKE_CURRENT_BINARY_DIR}/build_info_generated.cc
 )
 add_library(spmtwin::io ALIAS spmtwin_io)

@@ -55,10 +55,11 @@ int Lock(const fs::path& path) {
 }  // namespace
 
 bool IsRunOutput(const std::string& name) {
-  for (const char* stem : {"log.csv", "summary.json"}) {
+  for (const char* stem : {"log.csv", "summary.json", "video_frames.csv"}) {
     if (name == stem || StartsWith(name, std::string(stem) + "."))
       return true;  // .partial, .tmp-<pid>
   }
+  if (StartsWith(name, "video_") && name.find(".mp4") != std::string::npos) return true;
   return StartsWith(name, "snapshot_") && name.find(".png") != std::string::npos;
 }
 

@@ -33,8 +33,8 @@ class OutputFolder {
   int lock_fd_ = -1;
 };
 
-// The outputs of `spmtwin run`: log.csv, summary.json, snapshot_*.png (and their partial or
-// temporary forms).
+// The outputs of `spmtwin run`: log.csv, summary.json, snapshot_*.png, video_*.mp4 and
+// video_frames.csv (and their partial or temporary forms).
 bool IsRunOutput(const std::string& name);
 
 }  // namespace spmtwin::io

@@ -12,6 +12,7 @@
 #include "io/geometry_file.h"
 #include "io/hand_csv.h"
 #include "io/input_error.h"
+#include "io/video_encoder.h"
 #include "io/yaml_fields.h"
 #include "src/master/master_ikm.h"
 #include "src/math/rotation.h"
@@ -308,6 +309,19 @@ DeviceSpec LoadDevice(YamlMap& map, const std::string& scenario_path,
   return spec;
 }
 
+// A list of camera names at `key`.
+std::vector<std::string> LoadCameraNames(YamlMap& map, const std::string& key) {
+  std::vector<std::string> names;
+  const YAML::Node cameras = map.Raw(key);
+  if (!cameras.IsSequence() || cameras.size() == 0)
+    map.Fail(key, "expected a list of camera names, e.g. [oblique, front]");
+  for (const YAML::Node& camera : cameras) {
+    if (!camera.IsScalar()) map.Fail(key, "expected a list of camera names, e.g. [oblique, front]");
+    names.push_back(camera.Scalar());
+  }
+  return names;
+}
+
 // The `snapshots` section.
 SnapshotSpec LoadSnapshots(YamlMap& shots, double duration_s) {
   SnapshotSpec spec;
@@ -319,22 +333,55 @@ SnapshotSpec LoadSnapshots(YamlMap& shots, double duration_s) {
   }
   std::sort(spec.times_s.begin(), spec.times_s.end());
   spec.cameras = {"oblique"};
-  if (shots.Has("cameras")) {
-    spec.cameras.clear();
-    const YAML::Node cameras = shots.Raw("cameras");
-    if (!cameras.IsSequence() || cameras.size() == 0)
-      shots.Fail("cameras", "expected a list of camera names");
-    for (const YAML::Node& camera : cameras) {
-      if (!camera.IsScalar())
-        shots.Fail("cameras", "expected a list of camera names, e.g. [oblique, front]");
-      spec.cameras.push_back(camera.Scalar());
-    }
-  }
+  if (shots.Has("cameras")) spec.cameras = LoadCameraNames(shots, "cameras");
   spec.width = shots.Integer("width", spec.width);
   spec.height = shots.Integer("height", spec.height);
   if (spec.width < 16 || spec.width > 1280) shots.Fail("width", "must be in [16, 1280] px");
   if (spec.height < 16 || spec.height > 960) shots.Fail("height", "must be in [16, 960] px");
   shots.Finish();
+  return spec;
+}
+
+// The `video` section. The encoder is looked for now, so that a run that cannot make its
+// video fails before it starts.
+VideoSpec LoadVideo(YamlMap& video, double control_rate_hz) {
+  VideoSpec spec;
+  spec.enabled = video.Boolean("enabled", true);
+  spec.fps = video.PositiveNumber("fps", spec.fps);
+  if (spec.fps > control_rate_hz) {
+    video.Fail("fps", fmt::format("{} frames/s is above the control rate ({} Hz): frames are "
+                                  "taken at control ticks",
+                                  spec.fps, control_rate_hz));
+  }
+  if (spec.fps > 240.0) video.Fail("fps", "must be at most 240 frames/s");
+  if (video.Has("cameras")) spec.cameras = LoadCameraNames(video, "cameras");
+  if (video.Has("size")) {
+    const std::vector<double> size = video.Numbers("size", 2);
+    if (size.size() != 2 || size[0] != std::floor(size[0]) || size[1] != std::floor(size[1]))
+      video.Fail("size", "expected [width, height] in whole pixels, e.g. [640, 480]");
+    spec.width = static_cast<int>(size[0]);
+    spec.height = static_cast<int>(size[1]);
+  }
+  if (spec.width < 16 || spec.width > 1280) video.Fail("size", "width must be in [16, 1280] px");
+  if (spec.height < 16 || spec.height > 960) video.Fail("size", "height must be in [16, 960] px");
+  if (spec.width % 2 != 0 || spec.height % 2 != 0) {
+    video.Fail("size", fmt::format("{}x{}: H.264 (yuv420p) needs an even width and height",
+                                   spec.width, spec.height));
+  }
+  spec.overlay = video.Boolean("overlay", spec.overlay);
+  spec.crf = video.Integer("crf", spec.crf);
+  spec.multisamples = video.Integer("multisamples", spec.multisamples);
+  if (spec.multisamples < 0 || spec.multisamples > 16)
+    video.Fail("multisamples", "must be in [0, 16] samples per pixel");
+  if (spec.crf < 0 || spec.crf > 51) video.Fail("crf", "must be in [0, 51] (x264's scale)");
+  video.Finish();
+  if (spec.enabled) {
+    try {
+      RequireVideoEncoder();
+    } catch (const std::runtime_error& error) {
+      video.Fail("", error.what());
+    }
+  }
   return spec;
 }
 
@@ -475,6 +522,10 @@ Scenario LoadScenarioYaml(const YAML::Node& document, const std::string& path) {
   if (file.Has("snapshots")) {
     YamlMap shots = file.Map("snapshots");
     s.snapshots = LoadSnapshots(shots, s.duration_s);
+  }
+  if (file.Has("video")) {
+    YamlMap video = file.Map("video");
+    s.video = LoadVideo(video, s.control_rate_hz);
   }
   if (file.Has("sensors")) {
     YamlMap sensors = file.Map("sensors");

@@ -25,6 +25,17 @@ struct SnapshotSpec {
   int width = 640, height = 480;
 };
 
+// The scenario's video: MP4 files (H.264) of frames at a fixed rate, one per camera.
+struct VideoSpec {
+  bool enabled = false;
+  double fps = 30.0;                          // frames per simulated second (<= control rate)
+  std::vector<std::string> cameras{"oblique"};
+  int width = 640, height = 480;              // pixels, even
+  bool overlay = true;   // the simulated time and the forward models' errors on the frame
+  int crf = 23;          // x264's constant rate factor: 0 lossless .. 51 worst, 23 its default
+  int multisamples = 0;  // antialiasing samples per pixel (0: none, ~2.5x faster to draw)
+};
+
 // A random hand kept as its parameters, so that a Monte Carlo run can draw it again.
 struct RandomHandSpec {
   bool enabled = false;
@@ -104,6 +115,7 @@ struct Scenario {
   // same file, bit for bit (summary.json keeps the timings).
   bool log_solve_time = true;
   SnapshotSpec snapshots;
+  VideoSpec video;
   std::string output_dir;  // relative to the working directory
 };
 

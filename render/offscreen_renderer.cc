@@ -22,7 +22,8 @@ struct OffscreenRenderer::Impl {
   mjvCamera camera;
 };
 
-OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height)
+OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height,
+                                     int multisamples)
     : impl_(new Impl) {
   Impl& r = *impl_;
   r.model = model;
@@ -52,7 +53,14 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width, int height
   mjv_defaultOption(&r.option);
   mjv_defaultCamera(&r.camera);
   mjv_makeScene(model, &r.scene, 2000);
-  mjr_makeContext(model, &r.context, mjFONTSCALE_100);
+  if (multisamples == kModelMultisamples || multisamples == model->vis.quality.offsamples) {
+    mjr_makeContext(model, &r.context, mjFONTSCALE_100);
+  } else {  // the context reads the sample count from the model when it is made, only then
+    mjModel* resampled = mj_copyModel(nullptr, model);
+    resampled->vis.quality.offsamples = multisamples;
+    mjr_makeContext(resampled, &r.context, mjFONTSCALE_100);
+    mj_deleteModel(resampled);
+  }
   mjr_setBuffer(mjFB_OFFSCREEN, &r.context);
   if (r.context.currentBuffer != mjFB_OFFSCREEN) {
     mjr_freeContext(&r.context);
@@ -71,7 +79,8 @@ OffscreenRenderer::~OffscreenRenderer() {
 int OffscreenRenderer::width() const { return impl_->width; }
 int OffscreenRenderer::height() const { return impl_->height; }
 
-RgbImage OffscreenRenderer::Render(const mjData* data, const std::string& camera) {
+RgbImage OffscreenRenderer::Render(const mjData* data, const std::string& camera,
+                                   const TextOverlay& text) {
   Impl& r = *impl_;
   OSMesaMakeCurrent(r.gl, r.gl_buffer.data(), GL_UNSIGNED_BYTE, r.width, r.height);
   r.camera.type = mjCAMERA_FIXED;
@@ -82,6 +91,10 @@ RgbImage OffscreenRenderer::Render(const mjData* data, const std::string& camera
                   &r.scene);
   const mjrRect viewport{0, 0, r.width, r.height};
   mjr_render(viewport, &r.scene, &r.context);
+  if (!text.left.empty() || !text.right.empty()) {
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, text.left.c_str(), text.right.c_str(),
+                &r.context);
+  }
   RgbImage image;
   image.width = r.width;
   image.height = r.height;

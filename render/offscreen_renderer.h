@@ -15,15 +15,19 @@ class OffscreenRenderer final : public FrameRenderer {
  public:
   // Creates the OSMesa context and MuJoCo's scene and render context for `model`, with an
   // offscreen buffer of at least width x height pixels. Throws std::runtime_error when the
-  // GL context or MuJoCo's offscreen buffer cannot be made.
-  OffscreenRenderer(const mjModel* model, int width, int height);
+  // GL context or MuJoCo's offscreen buffer cannot be made. `multisamples`: antialiasing
+  // samples per pixel, kModelMultisamples for the model's own.
+  OffscreenRenderer(const mjModel* model, int width, int height,
+                    int multisamples = kModelMultisamples);
   ~OffscreenRenderer() override;
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
   // Renders the state in `data` from the model camera `camera` (a name, e.g. "oblique");
-  // rows top-down. Throws std::runtime_error for an unknown camera.
-  RgbImage Render(const mjData* data, const std::string& camera) override;
+  // rows top-down, with `text` over its top-left corner. Throws std::runtime_error for an
+  // unknown camera.
+  RgbImage Render(const mjData* data, const std::string& camera,
+                  const TextOverlay& text) override;
 
   int width() const override;
   int height() const override;

@@ -6,8 +6,9 @@
 namespace spmtwin::render {
 namespace {
 
-std::unique_ptr<FrameRenderer> MakeRenderer(const mjModel* model, int width, int height) {
-  return std::make_unique<OffscreenRenderer>(model, width, height);
+std::unique_ptr<FrameRenderer> MakeRenderer(const mjModel* model, int width, int height,
+                                            int multisamples) {
+  return std::make_unique<OffscreenRenderer>(model, width, height, multisamples);
 }
 
 const RenderModule kModule = {kRenderModuleVersion, MakeRenderer, WritePng, ReadPng};

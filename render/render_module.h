@@ -13,26 +13,38 @@
 
 namespace spmtwin::render {
 
+// Text drawn over the top-left corner of a frame: two columns, lines split by '\n' (e.g.
+// names on the left, values on the right). Empty: no text.
+struct TextOverlay {
+  std::string left, right;
+};
+
 // Renders states of one model from its cameras into images.
 class FrameRenderer {
  public:
   virtual ~FrameRenderer() = default;
   // The state in `data` from the model camera `camera` (a name); throws std::runtime_error
-  // for an unknown camera.
-  virtual RgbImage Render(const mjData* data, const std::string& camera) = 0;
+  // for an unknown camera. `text` is drawn over the image (none when empty).
+  virtual RgbImage Render(const mjData* data, const std::string& camera,
+                          const TextOverlay& text) = 0;
   virtual int width() const = 0;
   virtual int height() const = 0;
 };
 
+// make_renderer: the model's own antialiasing.
+inline constexpr int kModelMultisamples = -1;
+
 // Changes whenever RenderModule or the types it uses change.
-inline constexpr int kRenderModuleVersion = 1;
+inline constexpr int kRenderModuleVersion = 2;
 
 // What the module exports. Every function throws std::runtime_error naming what failed.
 struct RenderModule {
   int version = kRenderModuleVersion;  // first, so that any version can read it
-  // An offscreen renderer of width x height pixels for `model` (not owned).
-  std::unique_ptr<FrameRenderer> (*make_renderer)(const mjModel* model, int width,
-                                                  int height) = nullptr;
+  // An offscreen renderer of width x height pixels for `model` (not owned), antialiased
+  // with `multisamples` samples per pixel (kModelMultisamples: the model's
+  // <visual><quality offsamples>; 0 renders about 2.5x faster in software GL).
+  std::unique_ptr<FrameRenderer> (*make_renderer)(const mjModel* model, int width, int height,
+                                                  int multisamples) = nullptr;
   // Writes `image` to `path`; `compression` is zlib's level (1 fast .. 9 small).
   void (*write_png)(const RgbImage& image, const std::string& path, int compression) = nullptr;
   // Reads an 8-bit RGB or RGBA PNG (alpha dropped).

@@ -53,7 +53,7 @@ EXTERNAL = {
     "osmesa": re.compile(r"^GL/"),
     "png": re.compile(r"^png\.h$"),
     # The operating system: files, locks, signals, dynamic loading.
-    "posix": re.compile(r"^(unistd|fcntl|dlfcn|signal)\.h$|^sys/[a-z_]+\.h$"),
+    "posix": re.compile(r"^(unistd|fcntl|dlfcn|signal|spawn|time)\.h$|^sys/[a-z_]+\.h$"),
     # The C++ standard library: <vector>, <cmath>, ...
     "std": re.compile(r"^[a-z_]+$"),
 }

@@ -14,6 +14,7 @@ packages=(
   python3-matplotlib python3-numpy python3-scipy  # plots from the CSV outputs; the fit of the paper_device preset
   pybind11-dev python3-pybind11 python3-dev python3-pytest  # python/: the bindings and their tests
   parallel                                       # GNU parallel: sweeps over local jobs or ssh hosts
+  ffmpeg                                         # scenario videos: H.264 MP4 from the rendered frames
   slurmctld slurmd slurm-client munge            # Slurm: the sweep scripts' one-node test cluster
 )
 

@@ -19,6 +19,7 @@
 #include "io/input_error.h"
 #include "io/output_folder.h"
 #include "io/stop_request.h"
+#include "sim/runner/cpu_time.h"
 #include "sim/runner/scenario_runner.h"
 #include "studies/monte_carlo.h"
 #include "studies/worker_threads.h"
@@ -27,12 +28,6 @@ namespace spmtwin::studies {
 namespace {
 
 namespace fs = std::filesystem;
-
-double ThreadCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 // Figures that depend on the wall clock are left out, so that the same sweep gives the same
 // merged table, bit for bit, however it was sharded.
@@ -47,7 +42,7 @@ void Flatten(const nlohmann::ordered_json& node, const std::string& prefix,
              std::map<std::string, double>& out) {
   for (const auto& [key, value] : node.items()) {
     const std::string name = prefix.empty() ? key : prefix + "." + key;
-    if (key == "snapshots" || IsWallClock(key)) continue;
+    if (key == "snapshots" || key == "video" || key == "cpu_s" || IsWallClock(key)) continue;
     if (value.is_object()) {
       Flatten(value, name, out);
     } else if (value.is_number()) {
@@ -163,7 +158,7 @@ class SweepShard {
          k = next_++) {
       const io::SweepRun& run = all_runs_[static_cast<std::size_t>(todo_[k])];
       sim::RunSummary summary;
-      const double cpu_start = ThreadCpuSeconds();
+      const double cpu_start = sim::ThreadCpuSeconds();
       try {
         const io::Scenario seeded = io::WithSeed(scenarios_[run.point], run.seed);
         const sim::RunOptions options{.write_log = false,
@@ -184,7 +179,7 @@ class SweepShard {
       for (std::size_t i = 0; i < sweep_.keys.size(); ++i)
         result.keys.emplace_back(sweep_.keys[i], sweep_.points[run.point].text[i]);
       Flatten(summary.json, "", result.figures);
-      result.cpu_s = ThreadCpuSeconds() - cpu_start;
+      result.cpu_s = sim::ThreadCpuSeconds() - cpu_start;
       Finish(run, result, summary);
     }
   }

@@ -38,7 +38,7 @@ class Rendering : public testing::MujocoTest {
   RgbImage RenderPose(const Eigen::Matrix3d& R_0E, const std::string& camera, mjData* data) {
     const MasterBinding binding(model_);
     EXPECT_TRUE(binding.SetPose(model_, data, kin::MasterGeometry::Default(), R_0E));
-    return renderer_->Render(data, camera);
+    return renderer_->Render(data, camera, {});
   }
   // Pixel (column, row from the top) where the camera sees the world point `p`.
   static Eigen::Vector2d Project(const mjData* data, int camera, const Eigen::Vector3d& p) {
@@ -119,7 +119,7 @@ TEST_F(Rendering, ThePlatformIsWhereTheCameraMustSeeIt) {
 TEST_F(Rendering, UnknownCameraAndOversizedImageAreRefused) {
   DataPtr data(mj_makeData(model_));
   mj_forward(model_, data.get());
-  EXPECT_THROW(renderer_->Render(data.get(), "fisheye"), std::runtime_error);
+  EXPECT_THROW(renderer_->Render(data.get(), "fisheye", {}), std::runtime_error);
   EXPECT_THROW(OffscreenRenderer(model_, 4000, 3000), std::runtime_error);
 }
 

@@ -108,14 +108,15 @@ int RunRender(const RenderOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const render::RenderModule& module = sim::LoadRenderModule();
   const std::unique_ptr<render::FrameRenderer> renderer =
-      module.make_renderer(model.get(), options.width, options.height);
+      module.make_renderer(model.get(), options.width, options.height,
+                           render::kModelMultisamples);
   const double setup_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   std::vector<double> times_ms;
   render::RgbImage image;
   for (int i = 0; i < options.repeat; ++i) {
     const auto begin = std::chrono::steady_clock::now();
-    image = renderer->Render(data.get(), options.camera);
+    image = renderer->Render(data.get(), options.camera, {});
     sim::WritePngFile(module, image, options.out);
     times_ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin)
@@ -171,8 +172,13 @@ int RunRun(const RunOptions& options) {
       fmt::print(stderr, "  closure residual max {:.3g} rad; ",
                  j["closure_residual"]["max_rad"].get<double>());
     }
-    fmt::print(stderr, "{} snapshots (median {:.0f} ms); outputs in {}\n",
-               j["snapshots"]["files"].size(), j["snapshots"]["median_ms"].get<double>(), out);
+    fmt::print(stderr, "{} snapshots (median {:.0f} ms); ", j["snapshots"]["files"].size(),
+               j["snapshots"]["median_ms"].get<double>());
+    if (j.contains("video")) {
+      fmt::print(stderr, "video: {} frames, {} files; ", j["video"]["frames"].get<long>(),
+                 j["video"]["files"].size());
+    }
+    fmt::print(stderr, "CPU {:.2f} s; outputs in {}\n", j["cpu_s"]["total"].get<double>(), out);
   }
   if (!summary.ok()) {
     fmt::print(stderr, "spmtwin: {}: the run stopped ({}): {} ({})\n",
@@ -256,8 +262,9 @@ void AddSimCommands(CLI::App& app, int& exit_code) {
       "run",
       "Runs a scenario (YAML, see sim/scenarios/): the master in MuJoCo driven by a hand\n"
       "trajectory, the forward models on its sensors at every control tick, compared with\n"
-      "the simulated ground truth. Writes log.csv (one row per tick), summary.json and PNG\n"
-      "snapshots. The output folder is claimed for the run: one another live run writes into,\n"
+      "the simulated ground truth. Writes log.csv (one row per tick), summary.json, the PNG\n"
+      "snapshots and the MP4 videos the scenario asks for (`snapshots:`, `video:`; drawn on a\n"
+      "worker thread from states copied at the ticks). The output folder is claimed for the run: one another live run writes into,\n"
       "or one holding a previous run's outputs (unless --overwrite), is refused.\n"
       "Exit code 0: ok; 1: the simulation diverged (summary.json says why, the log keeps\n"
       "every tick before); 2: a bad scenario file, model or controller, a refused output\n"

@@ -8,6 +8,8 @@ add_library(spmtwin_runner
   render_loader.cc
   twin_recorders.cc
   snapshotter.cc
+  render_worker.cc
+  video_recorder.cc
   twin.cc
   scenario_runner.cc
 )

@@ -1,6 +1,7 @@
 #include "sim/runner/log_table.h"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -13,6 +14,7 @@ void LogTable::Column(std::string_view name) {
       throw std::logic_error(fmt::format("log.csv: two recorders write the column '{}'", name));
     }
     columns_.emplace_back(name);
+    numbers_.push_back(std::numeric_limits<double>::quiet_NaN());
     seen_at_.push_back(name.data());
   } else if (next_ < columns_.size() && name.data() == seen_at_[next_] &&
              name.size() == columns_[next_].size()) {
@@ -27,6 +29,7 @@ void LogTable::Column(std::string_view name) {
 
 void LogTable::Number(std::string_view column, double value) {
   Column(column);
+  numbers_[next_ - 1] = value;
   csv_.Number(value);
 }
 

@@ -2,6 +2,7 @@
 // the first row; every later row must name the same columns in the same order.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,6 +25,11 @@ class LogTable final : public LogRow {
   void EndRow();
 
   const std::vector<std::string>& columns() const { return columns_; }
+  // The number in column `index` of the row being written or just ended (NaN for a text or
+  // integer column, or one not written yet).
+  double NumberAt(std::size_t index) const {
+    return index < numbers_.size() ? numbers_[index] : std::numeric_limits<double>::quiet_NaN();
+  }
   long rows() const { return rows_; }
 
  private:
@@ -32,6 +38,7 @@ class LogTable final : public LogRow {
 
   io::CsvWriter csv_;
   std::vector<std::string> columns_;
+  std::vector<double> numbers_;         // the current row's numbers, by column
   std::vector<const char*> seen_at_;  // where each name was at the first tick
   std::size_t next_ = 0;              // index of the next column in the current row
   long rows_ = 0;

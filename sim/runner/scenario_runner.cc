@@ -1,5 +1,7 @@
 #include "sim/runner/scenario_runner.h"
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -17,10 +19,13 @@
 #include "io/stop_request.h"
 #include "sim/controllers/fkm_monitor.h"
 #include "sim/runner/controller_registry.h"
+#include "sim/runner/cpu_time.h"
 #include "sim/runner/log_table.h"
+#include "sim/runner/render_worker.h"
 #include "sim/runner/snapshotter.h"
 #include "sim/runner/summary_json.h"
 #include "sim/runner/twin.h"
+#include "sim/runner/video_recorder.h"
 #include "sim/runner/yaml_params.h"
 
 namespace spmtwin::sim {
@@ -30,6 +35,7 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
 
 FailureReason ReasonOf(Divergence divergence) {
   switch (divergence) {
@@ -45,11 +51,11 @@ FailureReason ReasonOf(Divergence divergence) {
 class Progress {
  public:
   Progress(std::FILE* out, const io::Scenario& scenario) : out_(out), scenario_(scenario) {}
-  void Report(double simulated_s, double render_s) {
+  void Report(double simulated_s) {
     const auto now = Clock::now();
     if (out_ == nullptr || Seconds(now - last_) < 1.0 || Seconds(now - start_) < 2.0) return;
     last_ = now;
-    const double wall = Seconds(now - start_) - render_s;
+    const double wall = Seconds(now - start_);
     fmt::print(out_, "spmtwin run {}: t = {:.1f} / {:.1f} s ({:.0f} %), {:.0f}x real time\n",
                scenario_.name, simulated_s, scenario_.duration_s,
                100.0 * simulated_s / scenario_.duration_s, wall > 0 ? simulated_s / wall : 0.0);
@@ -62,13 +68,27 @@ class Progress {
   Clock::time_point start_ = Clock::now(), last_ = start_;
 };
 
+// The CPU time of this whole process and of the children it has waited for, s.
+double ProcessCpuSeconds() {
+  double total = 0.0;
+  for (int who : {RUSAGE_SELF, RUSAGE_CHILDREN}) {
+    rusage usage{};
+    if (getrusage(who, &usage) != 0) continue;
+    total += static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+             1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  }
+  return total;
+}
+
 // Steps the twin for the scenario's duration, recording every tick; stops at divergence.
+// Images are only copied states here: the render worker draws them.
 void Simulate(const io::Scenario& scenario, Twin& twin, LogTable& log, Snapshotter& snapshots,
-              std::FILE* progress_out, RunSummary& summary) {
+              VideoRecorder& video, std::FILE* progress_out, RunSummary& summary) {
   twin.loop().AfterTick([&](const ControlTick& tick) {
     for (Recorder* recorder : twin.log_recorders()) recorder->Record(tick, log);
     log.EndRow();
     snapshots.TakeDue(tick.model, tick.data, tick.time_s);
+    video.OnTick(tick.model, tick.data, tick.time_s, log);
   });
   Progress progress(progress_out, scenario);
   const long steps = std::lround(scenario.duration_s / scenario.physics_timestep_s);
@@ -88,10 +108,10 @@ void Simulate(const io::Scenario& scenario, Twin& twin, LogTable& log, Snapshott
           fmt::format("interrupted by {} at t = {:.4f} s", io::StopSignalName(), twin.data()->time);
       break;
     }
-    progress.Report(twin.data()->time, snapshots.render_seconds());
+    progress.Report(twin.data()->time);
   }
-  const double wall_s = Seconds(Clock::now() - start) - snapshots.render_seconds();
-  if (summary.ok()) snapshots.TakeFinal(twin.model(), twin.data(), scenario.duration_s);
+  const double wall_s = Seconds(Clock::now() - start);
+  if (summary.ok()) snapshots.TakeDue(twin.model(), twin.data(), scenario.duration_s);
   summary.sim_seconds_per_wall_second = wall_s > 0 ? twin.data()->time / wall_s : 0.0;
 }
 
@@ -106,7 +126,8 @@ std::string ScenarioFileDigest(const std::string& path) {
 
 // summary.json: the run, then what the twin's recorders and the snapshots say.
 nlohmann::ordered_json SummaryDocument(const io::Scenario& scenario, const RunSummary& r,
-                                       const Twin* twin, const Snapshotter& snapshots) {
+                                       const Twin* twin, const Snapshotter& snapshots,
+                                       const VideoRecorder& video, const RenderWorker& worker) {
   SummaryJson j;
   j.Text("scenario", scenario.name);
   j.Text("source", scenario.source);
@@ -132,10 +153,20 @@ nlohmann::ordered_json SummaryDocument(const io::Scenario& scenario, const RunSu
   j.Integer("ticks", r.ticks);
   j.Number("wall_s", r.wall_s);
   j.Number("sim_seconds_per_wall_second", r.sim_seconds_per_wall_second);
+  // Where the run's CPU went (s): the thread that loaded and simulated, the render worker,
+  // the video encoders (their own processes).
+  j.BeginObject("cpu_s");
+  j.Number("simulation", r.loop_cpu_s);
+  j.Number("render", worker.cpu_seconds());
+  j.Number("encode", video.encoder_cpu_seconds());
+  j.Number("total", r.loop_cpu_s + worker.cpu_seconds() + video.encoder_cpu_seconds());
+  j.Number("process", ProcessCpuSeconds());  // all of this process's threads (a sweep's other
+  j.EndObject();                              // runs too, Mesa's threads) and its encoders
   if (twin != nullptr) {
     for (const Recorder* recorder : twin->summary_recorders()) recorder->Summarize(j);
   }
   snapshots.Summarize(j);
+  video.Summarize(j);
   return j.json();
 }
 
@@ -188,13 +219,17 @@ void CheckTwinBuilds(const io::Scenario& scenario) {
 RunSummary RunScenario(const io::Scenario& scenario, const std::string& output_dir,
                        std::FILE* progress, const RunOptions& options) {
   const auto start = Clock::now();
+  const double start_cpu_s = ThreadCpuSeconds();
   const fs::path dir(output_dir.empty() ? scenario.output_dir : output_dir);
   std::optional<io::OutputFolder> folder;
   if (options.write_files) folder.emplace(dir, io::IsRunOutput, options.overwrite);
   RunSummary summary;
   ControllerRegistry registry;
   std::unique_ptr<Twin> twin;
-  Snapshotter snapshots(scenario.snapshots, dir, options.snapshots && options.write_files);
+  RenderWorker render_worker;  // after the twin: stopped before the twin's model goes
+  const bool images = options.snapshots && options.write_files;
+  Snapshotter snapshots(scenario.snapshots, dir, images, render_worker);
+  VideoRecorder video(scenario.video, dir, images, render_worker);
   std::unique_ptr<io::OutputFile> log_file;
   try {
     twin = std::make_unique<Twin>(scenario, registry);
@@ -203,8 +238,15 @@ RunSummary RunScenario(const io::Scenario& scenario, const std::string& output_d
                                                   io::OutputFile::Mode::kStream);
     }
     LogTable log(log_file.get());
-    Simulate(scenario, *twin, log, snapshots, progress, summary);
+    Simulate(scenario, *twin, log, snapshots, video, progress, summary);
     if (log_file) log_file->Commit();
+    if (summary.status == RunStatus::kInterrupted) {
+      render_worker.Abort();  // stop means stop: the images not drawn yet are dropped
+      video.Abort("the run was interrupted");
+    } else {  // ok, or diverged: the images up to where it stopped
+      render_worker.Finish();
+      video.Finish();
+    }
   } catch (const io::InputError& error) {
     Fail(summary, FailureReason::kBadInput, error.what());
   } catch (const io::OutputError& error) {
@@ -215,13 +257,19 @@ RunSummary RunScenario(const io::Scenario& scenario, const std::string& output_d
     Fail(summary, FailureReason::kInternalError, error.what());
   }
   if (log_file) log_file->KeepPartial();  // after a failure: every whole row written so far
+  render_worker.Abort();                  // after a failure: nothing more drawn
+  if (!summary.ok() && summary.status != RunStatus::kDiverged &&
+      summary.status != RunStatus::kInterrupted) {
+    video.Abort("the run failed");
+  }
   if (twin) {                             // how far it got, also when it stopped early
     summary.simulated_s = twin->data()->time;
     summary.steps = twin->loop().steps();
     summary.ticks = twin->loop().ticks();
   }
   summary.wall_s = Seconds(Clock::now() - start);
-  summary.json = SummaryDocument(scenario, summary, twin.get(), snapshots);
+  summary.loop_cpu_s = ThreadCpuSeconds() - start_cpu_s;
+  summary.json = SummaryDocument(scenario, summary, twin.get(), snapshots, video, render_worker);
   if (!options.write_files) return summary;
   try {
     io::WriteWholeFile((dir / "summary.json").string(), summary.json.dump(2) + "\n");

@@ -54,7 +54,8 @@ struct RunSummary {
   double simulated_s = 0.0;
   long steps = 0, ticks = 0;
   double wall_s = 0.0;                       // the whole run
-  double sim_seconds_per_wall_second = 0.0;  // stepping, control and logging (no rendering)
+  double loop_cpu_s = 0.0;                   // CPU of the thread that loaded and ran it
+  double sim_seconds_per_wall_second = 0.0;  // stepping, control and logging (images drawn elsewhere)
   nlohmann::ordered_json json;               // what summary.json holds
   bool summary_written = false;              // summary.json is in place, whole
   bool ok() const { return status == RunStatus::kOk; }

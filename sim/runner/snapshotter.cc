@@ -22,37 +22,34 @@ double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 
 }  // namespace
 
-Snapshotter::Snapshotter(const io::SnapshotSpec& spec, std::filesystem::path dir, bool enabled)
-    : spec_(spec), dir_(std::move(dir)), enabled_(enabled) {}
+Snapshotter::Snapshotter(const io::SnapshotSpec& spec, std::filesystem::path dir, bool enabled,
+                         RenderWorker& worker)
+    : spec_(spec), dir_(std::move(dir)), enabled_(enabled), worker_(worker) {}
 
 Snapshotter::~Snapshotter() = default;
 
 void Snapshotter::TakeDue(const mjModel* model, const mjData* data, double time_s) {
   if (!enabled_) return;
   while (next_ < spec_.times_s.size() && spec_.times_s[next_] <= time_s + 1e-9) {
-    const auto start = Clock::now();
-    if (!renderer_) {
-      module_ = &LoadRenderModule();
-      renderer_ = module_->make_renderer(model, spec_.width, spec_.height);
-      setup_ms_ = 1e3 * Seconds(Clock::now() - start);
-    }
-    for (const std::string& camera : spec_.cameras) {
-      const auto shot_start = Clock::now();
-      const render::RgbImage image = renderer_->Render(data, camera);
-      const std::string file = fmt::format("snapshot_{}_t{:07.3f}s.png", camera, time_s);
-      WritePngFile(*module_, image, (dir_ / file).string());
-      shot_ms_.push_back(1e3 * Seconds(Clock::now() - shot_start));
-      files_.push_back(file);
-    }
-    render_s_ += Seconds(Clock::now() - start);
     ++next_;
+    worker_.Submit(model, CopyDrawableState(model, data), [this, time_s](const mjModel* m,
+                                                                        const mjData* posed) {
+      if (!renderer_) {
+        const auto start = Clock::now();
+        module_ = &LoadRenderModule();
+        renderer_ = module_->make_renderer(m, spec_.width, spec_.height, render::kModelMultisamples);
+        setup_ms_ = 1e3 * Seconds(Clock::now() - start);
+      }
+      for (const std::string& camera : spec_.cameras) {
+        const auto shot_start = Clock::now();
+        const render::RgbImage image = renderer_->Render(posed, camera, {});
+        const std::string file = fmt::format("snapshot_{}_t{:07.3f}s.png", camera, time_s);
+        WritePngFile(*module_, image, (dir_ / file).string());
+        shot_ms_.push_back(1e3 * Seconds(Clock::now() - shot_start));
+        files_.push_back(file);
+      }
+    });
   }
-}
-
-void Snapshotter::TakeFinal(const mjModel* model, mjData* data, double end_time_s) {
-  if (!enabled_) return;
-  mj_forward(model, data);
-  TakeDue(model, data, end_time_s);
 }
 
 void Snapshotter::Summarize(SummaryWriter& summary) const {

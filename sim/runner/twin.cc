@@ -25,6 +25,22 @@ namespace {
   throw io::InputError(fmt::format("{}: {}.{}: {}", scenario.source, section, key, what));
 }
 
+// Images the model can render: its cameras, within its offscreen buffer.
+void CheckImages(const io::Scenario& scenario, const mjModel* model, const std::string& section,
+                 const std::vector<std::string>& cameras, int width, int height) {
+  for (const std::string& camera : cameras) {
+    if (mj_name2id(model, mjOBJ_CAMERA, camera.c_str()) < 0)
+      FailAt(scenario, section, "cameras", fmt::format("the model has no camera '{}'", camera));
+  }
+  if (width > model->vis.global.offwidth || height > model->vis.global.offheight) {
+    const bool video = section == "video";
+    FailAt(scenario, section, video ? "size" : (width > model->vis.global.offwidth ? "width" : "height"),
+           fmt::format("{}x{} px is larger than the model's offscreen buffer {}x{} "
+                       "(<visual><global offwidth offheight> in the MJCF)",
+                       width, height, model->vis.global.offwidth, model->vis.global.offheight));
+  }
+}
+
 // Every point of a hand channel within the travel of its joint in the model.
 void CheckProfileInRange(const io::Scenario& scenario, const mjModel* model,
                          const kin::ScalarProfile& profile, const char* joint,
@@ -130,10 +146,11 @@ Twin::Twin(const io::Scenario& scenario, ControllerRegistry& registry)
     throw io::InputError(fmt::format("{}: model: {}", source, error.what()));
   }
   if (!scenario.device.enabled) CheckModelGeometry(scenario, model_.get());
-  for (const std::string& camera : scenario.snapshots.cameras) {
-    if (mj_name2id(model_.get(), mjOBJ_CAMERA, camera.c_str()) < 0) {
-      FailAt(scenario, "snapshots", "cameras", fmt::format("the model has no camera '{}'", camera));
-    }
+  CheckImages(scenario, model_.get(), "snapshots", scenario.snapshots.cameras,
+              scenario.snapshots.width, scenario.snapshots.height);
+  if (scenario.video.enabled) {
+    CheckImages(scenario, model_.get(), "video", scenario.video.cameras, scenario.video.width,
+                scenario.video.height);
   }
   CheckProfileInRange(scenario, model_.get(), scenario.hand_slider_m, mjcf::names::kSliderJoint,
                       "slider_m", "m");

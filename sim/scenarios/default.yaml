@@ -35,4 +35,7 @@ snapshots:
   cameras: [oblique, front]
   width: 640
   height: 480
+# A video (one H.264 MP4 per camera, ffmpeg; README "Videos"): uncomment to have one. It costs
+# ~35 ms of CPU per 640x480 frame and camera, drawn off the simulation's thread.
+# video: {fps: 30, cameras: [oblique], size: [640, 480]}
 output: out/default
