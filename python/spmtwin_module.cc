@@ -7,6 +7,9 @@
 //   J, dexterity, status = spmtwin.jacobian(g, quaternions)         N x 3 x 3, N
 //   summary = spmtwin.run_scenario("sim/scenarios/default.yaml", out="out/x")   (a dict)
 //   log = spmtwin.load_log("out/x/log.csv")     {column: numpy array (or list of str)}
+//   twin = spmtwin.Twin("sim/scenarios/default.yaml")   step by step, paused at each tick:
+//   obs = twin.reset(); obs = twin.step(ctrl)   obs: the tick's log row as a dict (and
+//                                               twin.qpos, twin.qvel, twin.ctrl arrays)
 // Angles in rad; joint columns in the order of spmtwin.JOINTS (t1A ... t3C). Wrong shapes,
 // dtypes, non-finite values or an invalid geometry raise ValueError naming the argument; a
 // pose that fails has NaN values with its status beside it (never a NaN alone).
@@ -28,7 +31,9 @@
 #include "io/csv_table.h"
 #include "io/geometry_file.h"
 #include "io/input_error.h"
+#include "sim/control_loop.h"
 #include "sim/runner/scenario_runner.h"
+#include "sim/runner/stepped_twin.h"
 #include "src/core/joint_angles.h"
 #include "src/fkm/fkm_solver.h"
 #include "src/master/master_ikm.h"
@@ -232,6 +237,92 @@ py::dict LoadLog(const std::string& path) {
   return columns;
 }
 
+// An mjData vector as a float64 array (a copy).
+Array Copy(const mjtNum* values, int size) {
+  Array out(static_cast<py::ssize_t>(size));
+  std::copy(values, values + size, out.mutable_data());
+  return out;
+}
+
+// The paused tick's observation: every log column (numbers as float, statuses as str), and
+// "tick".
+py::dict Observation(const spmtwin::sim::SteppedTwin& twin) {
+  py::dict obs;
+  const spmtwin::sim::LogTable& row = twin.row();
+  obs["tick"] = twin.tick();
+  for (std::size_t i = 0; i < row.columns().size(); ++i) {
+    if (row.IsText(i)) {
+      obs[py::str(row.columns()[i])] = py::str(row.TextAt(i));
+    } else {
+      obs[py::str(row.columns()[i])] = row.NumberAt(i);
+    }
+  }
+  return obs;
+}
+
+// The stepping twin, with ValueError for bad input and the GIL released while it steps.
+class PyTwin {
+ public:
+  explicit PyTwin(const std::string& path) {
+    try {
+      twin_ = std::make_unique<spmtwin::sim::SteppedTwin>(path);
+    } catch (const spmtwin::io::InputError& error) {
+      throw py::value_error(error.what());
+    }
+  }
+  py::dict Reset() {
+    {
+      py::gil_scoped_release release;
+      twin_->Reset();
+    }
+    return Observation(*twin_);
+  }
+  py::dict Step(const py::object& ctrl) {
+    const int nu = twin_->model()->nu;
+    std::vector<double> values(static_cast<std::size_t>(nu), 0.0);
+    if (!ctrl.is_none()) {
+      if (!py::isinstance<py::array>(ctrl) && !py::isinstance<py::sequence>(ctrl))
+        throw py::value_error("ctrl: expected a numpy array of " + std::to_string(nu) + " values");
+      const py::array array = py::array::ensure(ctrl);
+      if (!array || (array.dtype().kind() != 'f' && array.dtype().kind() != 'i'))
+        throw py::value_error("ctrl: expected numbers (a float array)");
+      const Array a = Array::ensure(array);
+      if (a.ndim() != 1 || a.shape(0) != nu) {
+        throw py::value_error("ctrl: expected " + std::to_string(nu) +
+                              " values (one per actuator, twin.actuators), got shape " +
+                              std::string(py::str(array.attr("shape"))));
+      }
+      for (int i = 0; i < nu; ++i) {
+        values[static_cast<std::size_t>(i)] = a.at(i);
+        if (!std::isfinite(a.at(i)))
+          throw py::value_error("ctrl[" + std::to_string(i) + "] is not finite");
+      }
+    }
+    if (twin_->done()) {
+      throw std::runtime_error("the run has ended (" + twin_->status() +
+                            (twin_->message().empty() ? "" : ": " + twin_->message()) +
+                            "): reset() starts it again");
+    }
+    try {
+      py::gil_scoped_release release;
+      twin_->Step(values);
+    } catch (const spmtwin::sim::ControllerFailure& error) {
+      throw std::runtime_error(error.what());
+    }
+    return Observation(*twin_);
+  }
+  py::list Actuators() const {
+    py::list names;
+    const mjModel* m = twin_->model();
+    for (int i = 0; i < m->nu; ++i) names.append(std::string(mj_id2name(m, mjOBJ_ACTUATOR, i)));
+    return names;
+  }
+  const spmtwin::sim::SteppedTwin& twin() const { return *twin_; }
+
+ private:
+  std::unique_ptr<spmtwin::sim::SteppedTwin> twin_;
+};
+
 }  // namespace
 
 PYBIND11_MODULE(spmtwin, m) {
@@ -275,6 +366,42 @@ PYBIND11_MODULE(spmtwin, m) {
   m.def(
       "load_log", &LoadLog, py::arg("path"),
       "A run's log.csv as a dict: each numeric column a float64 array, text columns lists of str");
+  py::class_<PyTwin>(m, "Twin",
+                     "A scenario's twin one control tick at a time, for controllers written in "
+                     "Python. It pauses at each control tick after the scenario's own "
+                     "controllers: step(ctrl) adds ctrl (one value per actuator, N m for the "
+                     "master's motors) to theirs for this tick's control period and returns the "
+                     "next tick's observation, a dict of that tick's log columns (the ground "
+                     "truth gt_*, the sensor readings t1A..t3C the controllers got, every "
+                     "controller's columns).")
+      .def(py::init<const std::string&>(), py::arg("path"),
+           "Loads the scenario file (ValueError naming file, line and key if bad); paused at "
+           "tick 0")
+      .def("reset", &PyTwin::Reset, "Back to the start (same seed); the observation of tick 0")
+      .def("step", &PyTwin::Step, py::arg("ctrl") = py::none(),
+           "Adds ctrl (array of len(actuators), or None for zeros) at this tick, steps to the "
+           "next; its observation")
+      .def("observation", [](const PyTwin& t) { return Observation(t.twin()); },
+           "The paused tick's observation")
+      .def_property_readonly("actuators", &PyTwin::Actuators, "The model's actuator names")
+      .def_property_readonly("time_s", [](const PyTwin& t) { return t.twin().time_s(); })
+      .def_property_readonly("tick", [](const PyTwin& t) { return t.twin().tick(); })
+      .def_property_readonly("done", [](const PyTwin& t) { return t.twin().done(); },
+                             "The run has ended (its duration, a divergence or an error)")
+      .def_property_readonly("status", [](const PyTwin& t) { return t.twin().status(); },
+                             "running, ok, diverged or error")
+      .def_property_readonly("message", [](const PyTwin& t) { return t.twin().message(); })
+      .def_property_readonly("control_period_s",
+                             [](const PyTwin& t) { return 1.0 / t.twin().scenario().control_rate_hz; })
+      .def_property_readonly(
+          "qpos", [](const PyTwin& t) { return Copy(t.twin().data()->qpos, t.twin().model()->nq); },
+          "MuJoCo's qpos at the tick (a copy)")
+      .def_property_readonly(
+          "qvel", [](const PyTwin& t) { return Copy(t.twin().data()->qvel, t.twin().model()->nv); },
+          "MuJoCo's qvel at the tick (a copy)")
+      .def_property_readonly(
+          "ctrl", [](const PyTwin& t) { return Copy(t.twin().data()->ctrl, t.twin().model()->nu); },
+          "What the scenario's controllers set at this tick (before step adds yours)");
   m.def("run_scenario", &RunScenario, py::arg("path"), py::arg("out") = "",
         "Runs a scenario file (outputs in `out`, default the scenario's); returns summary.json as "
         "a dict");

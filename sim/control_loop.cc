@@ -39,17 +39,22 @@ void ControlLoop::Add(Controller* controller, std::string label) {
   controllers_.push_back({controller, std::move(label)});
 }
 
-StepResult ControlLoop::Step() {
-  const double time_s = data_->time;
-  if (before_step_) before_step_(time_s, data_);
+bool ControlLoop::BeginStep() {
+  step_time_s_ = data_->time;
+  if (before_step_) before_step_(step_time_s_, data_);
   mj_step1(model_, data_);
   // Tick k is due from time k * period (the tolerance absorbs the rounding of summed steps).
   const double next_tick_time = static_cast<double>(ticks_) * control_period_s_;
-  if (time_s >= next_tick_time - 1e-6 * model_->opt.timestep) Tick(time_s);
+  if (step_time_s_ < next_tick_time - 1e-6 * model_->opt.timestep) return false;
+  Tick(step_time_s_);
+  return true;
+}
+
+StepResult ControlLoop::EndStep() {
   mj_step2(model_, data_);
   if (after_step_) after_step_(data_);
   ++steps_;
-  return Check(time_s);
+  return Check(step_time_s_);
 }
 
 void ControlLoop::Tick(double time_s) {

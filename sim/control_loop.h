@@ -61,6 +61,7 @@ class ControlLoop {
   // Marks an actuator as the environment's (e.g. the hand's finger, set in BeforeStep):
   // ticks do not reset it, controllers leave it alone.
   void ReserveForEnvironment(int actuator) { environment_actuators_.push_back(actuator); }
+  const std::vector<int>& environment_actuators() const { return environment_actuators_; }
   // Called after the controllers at each tick (e.g. to log the tick).
   void AfterTick(std::function<void(const ControlTick& tick)> callback) {
     after_tick_ = std::move(callback);
@@ -68,7 +69,16 @@ class ControlLoop {
 
   // One physics step (and a control tick when one is due). Returns whether the state is
   // sound, and if not why. Throws ControllerFailure when a controller throws.
-  StepResult Step();
+  StepResult Step() {
+    BeginStep();
+    return EndStep();
+  }
+  // Step() in two halves, for a caller that acts between them (a controller outside the
+  // loop, e.g. in Python): BeginStep runs the hand, mj_step1 and, when one is due, the tick
+  // (the controllers and AfterTick), returning whether it did; EndStep integrates (mj_step2)
+  // and checks the state. What the caller adds to `ctrl` in between acts with the tick's.
+  bool BeginStep();
+  StepResult EndStep();
 
   std::int64_t steps() const { return steps_; }
   std::int64_t ticks() const { return ticks_; }
@@ -90,6 +100,7 @@ class ControlLoop {
   std::function<void(const ControlTick&)> after_tick_;
   std::function<void(const mjData*)> after_step_;
   std::int64_t steps_ = 0, ticks_ = 0;
+  double step_time_s_ = 0.0;  // the time of the state being stepped
   int warnings_seen_ = 0;
 };
 

@@ -127,4 +127,11 @@ if(TARGET spmtwin_python)
   set_tests_properties(python_tests PROPERTIES ENVIRONMENT
     "PYTHONPATH=$<TARGET_FILE_DIR:spmtwin_python>;SPMTWIN_SOURCE_DIR=${PROJECT_SOURCE_DIR};SPMTWIN_CLI=$<TARGET_FILE:spmtwin>"
     TIMEOUT 300)
+  # The Python controller example runs the default scenario to its end with status ok.
+  add_test(NAME python_example COMMAND Python3::Interpreter
+                                       ${PROJECT_SOURCE_DIR}/examples/python/joint_damping.py
+                                       ${PROJECT_SOURCE_DIR}/sim/scenarios/default.yaml)
+  set_tests_properties(python_example PROPERTIES ENVIRONMENT
+    "PYTHONPATH=$<TARGET_FILE_DIR:spmtwin_python>" PASS_REGULAR_EXPRESSION "^ok after 9.999 s"
+    TIMEOUT 120)
 endif()

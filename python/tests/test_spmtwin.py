@@ -142,3 +142,78 @@ def test_run_scenario_returns_the_summary(tmp_path):
         bad = tmp_path / "bad.yaml"
         bad.write_text("duration_s: -1\n")
         spmtwin.run_scenario(str(bad))
+
+
+def short_scenario(tmp_path, duration_s=0.1, extra=""):
+    scenario = tmp_path / "twin.yaml"
+    scenario.write_text(f"duration_s: {duration_s}\nmodel: {SOURCE}/models/master.xml\n"
+                        "hand: {kind: random, seed: 1, segment_s: 0.2}\nlog_solve_time: false\n"
+                        + extra)
+    return str(scenario)
+
+
+def same(a, b):
+    """Equal numbers, or both NaN."""
+    return a == b or (isinstance(a, float) and isinstance(b, float) and np.isnan(a) and np.isnan(b))
+
+
+def test_the_stepped_twin_with_no_commands_is_the_run_tick_for_tick(tmp_path):
+    scenario = short_scenario(tmp_path)
+    spmtwin.run_scenario(scenario, out=str(tmp_path / "out"))
+    log = spmtwin.load_log(str(tmp_path / "out" / "log.csv"))
+    twin = spmtwin.Twin(scenario)
+    obs = twin.observation()
+    assert obs["tick"] == 0 and twin.time_s == 0.0 and twin.status == "running"
+    ticks = 0
+    while True:
+        assert set(obs) - {"tick"} == set(log), "the observation is the log's row"
+        for column, values in log.items():
+            assert same(obs[column], values[ticks]), f"tick {ticks}, {column}"
+        ticks += 1
+        obs = twin.step()
+        if twin.done:
+            break
+    assert ticks == len(log["time_s"]) == 100
+    assert twin.status == "ok"
+    with pytest.raises(RuntimeError, match="the run has ended"):
+        twin.step()
+    first = twin.reset()  # the same run again
+    assert first["tick"] == 0 and all(same(first[c], log[c][0]) for c in log)
+
+
+def test_a_command_acts_for_its_control_period_on_top_of_the_scenario(tmp_path):
+    scenario = short_scenario(tmp_path)
+    free, pushed = spmtwin.Twin(scenario), spmtwin.Twin(scenario)
+    motor = [i for i, name in enumerate(pushed.actuators) if "1A" in name]
+    assert len(motor) == 1, pushed.actuators
+    torque = np.zeros(len(pushed.actuators))
+    torque[motor[0]] = 0.05  # N m on leg A's base motor, for one tick
+    for _ in range(10):
+        free.step(), pushed.step()
+    assert np.array_equal(free.qpos, pushed.qpos)
+    assert np.array_equal(free.ctrl, pushed.ctrl)  # what the scenario's controllers set
+    a, b = free.step(), pushed.step(torque)
+    # One period (1 ms) of 0.05 N m moves the motor's joint; nothing had moved it before.
+    assert b["t1A"] != a["t1A"]
+    assert free.ctrl[motor[0]] == 0.0 and pushed.ctrl[motor[0]] == 0.0  # the next tick: zero again
+    for _ in range(20):
+        a, b = free.step(), pushed.step()
+    assert abs(b["gt_psi_rad"] - a["gt_psi_rad"]) > 1e-6
+
+
+def test_the_stepped_twin_refuses_bad_commands_naming_them(tmp_path):
+    twin = spmtwin.Twin(short_scenario(tmp_path))
+    n = len(twin.actuators)
+    for bad, message in [(np.zeros(n + 1), "ctrl: expected"), (np.zeros((n, 1)), "ctrl: expected"),
+                         (np.array(["a"] * n), "ctrl: expected numbers"),
+                         (np.full(n, np.nan), r"ctrl\[0\] is not finite"), ("abc", "ctrl"),
+                         (np.ones(n), r"\(hand_finger\) is the hand's actuator")]:
+        with pytest.raises(ValueError, match=message):
+            twin.step(bad)
+    assert twin.tick == 0, "a refused command steps nothing"
+    twin.step([0.0] * n)  # a list is an array
+    assert twin.tick == 1
+    with pytest.raises(ValueError, match="duration_s"):
+        bad = tmp_path / "bad.yaml"
+        bad.write_text("duration_s: -1\n")
+        spmtwin.Twin(str(bad))

@@ -15,6 +15,8 @@ void LogTable::Column(std::string_view name) {
     }
     columns_.emplace_back(name);
     numbers_.push_back(std::numeric_limits<double>::quiet_NaN());
+    texts_.emplace_back();
+    is_text_.push_back(false);
     seen_at_.push_back(name.data());
   } else if (next_ < columns_.size() && name.data() == seen_at_[next_] &&
              name.size() == columns_[next_].size()) {
@@ -35,12 +37,20 @@ void LogTable::Number(std::string_view column, double value) {
 
 void LogTable::Integer(std::string_view column, long long value) {
   Column(column);
+  numbers_[next_ - 1] = static_cast<double>(value);
   csv_.Integer(value);
 }
 
 void LogTable::Text(std::string_view column, std::string_view value) {
   Column(column);
+  texts_[next_ - 1].assign(value);
+  is_text_[next_ - 1] = true;
   csv_.Text(value);
+}
+
+const std::string& LogTable::TextAt(std::size_t index) const {
+  static const std::string kNone;
+  return index < texts_.size() ? texts_[index] : kNone;
 }
 
 void LogTable::EndRow() {

@@ -25,11 +25,14 @@ class LogTable final : public LogRow {
   void EndRow();
 
   const std::vector<std::string>& columns() const { return columns_; }
-  // The number in column `index` of the row being written or just ended (NaN for a text or
-  // integer column, or one not written yet).
+  // The value in column `index` of the row being written or just ended: a number (an
+  // integer column's as a double; NaN for a text column or one not written yet), or a text
+  // ("" for a number column).
   double NumberAt(std::size_t index) const {
     return index < numbers_.size() ? numbers_[index] : std::numeric_limits<double>::quiet_NaN();
   }
+  const std::string& TextAt(std::size_t index) const;
+  bool IsText(std::size_t index) const { return index < is_text_.size() && is_text_[index]; }
   long rows() const { return rows_; }
 
  private:
@@ -39,6 +42,8 @@ class LogTable final : public LogRow {
   io::CsvWriter csv_;
   std::vector<std::string> columns_;
   std::vector<double> numbers_;         // the current row's numbers, by column
+  std::vector<std::string> texts_;      // and its texts
+  std::vector<bool> is_text_;
   std::vector<const char*> seen_at_;  // where each name was at the first tick
   std::size_t next_ = 0;              // index of the next column in the current row
   long rows_ = 0;
