@@ -7,8 +7,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 flags="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer"
 # Not here: the Python module (an instrumented library cannot load into Debian's uninstrumented
-# python3) and the install test (its external projects link the instrumented libraries
-# without the sanitizers); both run in build/.
+# python3), the install test (its external projects link the instrumented libraries without
+# the sanitizers) and the README's commands (they use the Python module and the install);
+# all run in build/.
 # -O1 -g1 (line tables only): the instrumented build compiles in about half the time of
 # RelWithDebInfo (-O2 -g), and the reports still name file and line.
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=None -DSPMTWIN_BUILD_BENCH=OFF -DSPMTWIN_BUILD_PYTHON=OFF \
@@ -18,4 +19,4 @@ cmake --build build-asan --parallel "$(nproc)"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizer/lsan.supp:print_suppressions=0"
-ctest --test-dir build-asan --output-on-failure --parallel "$(nproc)" --exclude-regex '^install_tree$' "$@"
+ctest --test-dir build-asan --output-on-failure --parallel "$(nproc)" --exclude-regex '^(install_tree|readme_commands)$' "$@"
