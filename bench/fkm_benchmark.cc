@@ -1,4 +1,4 @@
-// Cost per call of the three forward models on random workspace poses, and of a baseline
+// Cost per call of the four forward models on random workspace poses, and of a baseline
 // classic solve that finds the same polynomial's roots with Eigen's companion-matrix
 // PolynomialSolver. Run: `cmake --build build --target bench`, or
 //   build/bench/fkm_benchmark --benchmark_repetitions=5
@@ -15,6 +15,7 @@
 
 #include "src/fkm/classic_fkm.h"
 #include "src/fkm/fkm_solver.h"
+#include "src/fkm/fused_fkm.h"
 #include "src/fkm/improved_fkm.h"
 #include "src/fkm/serial_fkm.h"
 #include "src/master/master_ikm.h"
@@ -108,6 +109,32 @@ void BM_ClassicFkmTracking(benchmark::State& state) {
 }
 BENCHMARK(BM_ClassicFkmTracking);
 
+// Tracking through the one entry point along the same path: classic (Newton from the
+// previous answer) and fused (Gauss-Newton from the previous answer extrapolated), side by
+// side (the fused model's target: at most 2x classic).
+void BM_SolverTracking(benchmark::State& state) {
+  const FkmMethod method = static_cast<FkmMethod>(state.range(0));
+  const auto& inputs = PathInputs();
+  FkmSolver solver(MasterGeometry::Default(), method, {.tracking = true});
+  solver.Solve(inputs[0]);
+  std::size_t i = 1;
+  int fallbacks = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(solver.Solve(inputs[i]));
+    fallbacks += solver.fell_back();
+    if (++i == inputs.size()) {  // restart the path, outside the timing
+      state.PauseTiming();
+      i = 1;
+      solver.Reset();
+      solver.Solve(inputs[0]);
+      state.ResumeTiming();
+    }
+  }
+  state.counters["fallbacks"] = fallbacks;
+  state.SetLabel(std::string(MethodName(method)));
+}
+BENCHMARK(BM_SolverTracking)->Arg(0)->Arg(3);
+
 // The one entry point (FkmSolver: input checks, status, the method), as a program or the
 // Python bindings call it, and the rotation turned into a quaternion as the bindings return
 // it: what python/bench_fkm.py compares spmtwin.fkm with.
@@ -124,7 +151,7 @@ void BM_FkmSolver(benchmark::State& state) {
   }
   state.SetLabel(std::string(MethodName(method)));
 }
-BENCHMARK(BM_FkmSolver)->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_FkmSolver)->Arg(0)->Arg(1)->Arg(2)->Arg(3);
 
 // Baseline: the same polynomial, its roots from the eigenvalues of the companion matrix.
 ClassicFkmResult ClassicFkmEigenBaseline(const MasterGeometry& geometry, const BaseAngles& base) {

@@ -33,7 +33,7 @@
 namespace spmtwin::sim {
 
 // Changes whenever a type in this header changes in a way that breaks compiled plugins.
-inline constexpr int kControllerAbiVersion = 1;
+inline constexpr int kControllerAbiVersion = 2;
 
 // What a controller sees at a tick: the state at time_s with positions and sensors
 // computed (mjData::sensordata holds the position-stage sensors). Read only.
@@ -156,6 +156,9 @@ struct ControllerContext {
   // The forces on the slave's instrument (sim/slave_forces.h), as read after the last
   // physics step; nullptr when the model has no slave.
   const SlaveForceReadings* slave_forces = nullptr;
+  // The std (rad) of each joint reading's random error (noise and quantisation,
+  // kin::ReadingStd), in the order of MasterJoint; nullptr with exact sensors.
+  const kin::MasterJointArray* joint_reading_std_rad = nullptr;
 };
 
 // The table entry of a controller: what a plugin exports, and how built-ins register.

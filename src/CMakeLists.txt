@@ -15,6 +15,7 @@ add_library(spmtwin_kin
   fkm/serial_fkm.cc
   fkm/improved_fkm.cc
   fkm/classic_fkm.cc
+  fkm/fused_fkm.cc
   fkm/fkm_solver.cc
   slave/slave_kinematics.cc
   teleop/teleop_mapping.cc

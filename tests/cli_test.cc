@@ -152,7 +152,7 @@ TEST(Cli, MalformedInputStopsWithExitCodeTwoAndALocatedMessage) {
        "/nonexistent.yaml: cannot open the file"},
       {"fkm --method classic --in /nonexistent.csv", "",
        "/nonexistent.csv: cannot open the file for reading"},
-      {"fkm --method fast", "", "--method: fast not in {classic,improved,serial}"},
+      {"fkm --method fast", "", "--method: fast not in {classic,improved,serial,fused}"},
       {"fkm", "", "--method is required"},
   };
   for (const Case& c : cases) {

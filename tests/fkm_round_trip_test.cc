@@ -33,7 +33,7 @@ std::vector<MethodCase> AllMethodCases() {
   std::vector<MethodCase> cases;
   for (FkmMethod method : AllFkmMethods()) {
     const std::string name(MethodName(method));
-    if (method == FkmMethod::kClassic) {
+    if (method == FkmMethod::kClassic || method == FkmMethod::kFused) {
       cases.push_back({method, Options(false, Leg::kB), name});
       cases.push_back({method, Options(true, Leg::kB), name + "_tracking"});
     } else if (method == FkmMethod::kSerial) {
@@ -49,7 +49,9 @@ std::vector<MethodCase> AllMethodCases() {
 // Runs the method on the IKM's angles of each pose; returns the largest error (rad).
 double WorstRoundTripError(const MethodCase& method, const std::vector<Eigen::Matrix3d>& poses) {
   const MasterGeometry& geometry = MasterGeometry::Default();
-  const bool tracking = method.method == FkmMethod::kClassic && method.options.tracking;
+  const bool tracking =
+      (method.method == FkmMethod::kClassic || method.method == FkmMethod::kFused) &&
+      method.options.tracking;
   double worst = 0.0;
   for (const Eigen::Matrix3d& R_0E : poses) {
     const IkmResult ik = InverseKinematics(geometry, R_0E);

@@ -13,13 +13,13 @@ namespace spmtwin::kin {
 namespace {
 
 TEST(FkmMethods, NamesRoundTrip) {
-  ASSERT_EQ(AllFkmMethods().size(), 3u);
+  ASSERT_EQ(AllFkmMethods().size(), 4u);
   for (FkmMethod method : AllFkmMethods()) {
     EXPECT_EQ(ParseFkmMethod(MethodName(method)), method);
   }
   EXPECT_EQ(ParseFkmMethod("Classic"), std::nullopt);
   EXPECT_EQ(ParseFkmMethod(""), std::nullopt);
-  EXPECT_EQ(FkmMethodNames(), "classic, improved, serial");
+  EXPECT_EQ(FkmMethodNames(), "classic, improved, serial, fused");
 }
 
 TEST(FkmMethods, InputsAreThePapersSensors) {

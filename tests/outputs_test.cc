@@ -170,14 +170,14 @@ TEST(Outputs, AnInterruptedCampaignKeepsItsSeedsAndResumes) {
   const int pid =
       Start("montecarlo " + scenario + " --seeds 12 --jobs 1 --out " + (dir / "mc").string(),
             dir / "status", dir / "err");
-  ASSERT_TRUE(WaitForRows(shard, 6));  // two seeds of three methods
+  ASSERT_TRUE(WaitForRows(shard, 8));  // two seeds of four methods
   testing::RunCommand("pkill -INT -P " + std::to_string(pid));
   EXPECT_EQ(ExitCodeOf(dir / "status"), 130) << testing::ReadFile(dir / "err");
   EXPECT_NE(testing::ReadFile(dir / "err").find("--resume"), std::string::npos);
   const long kept = WholeRows(shard);
-  EXPECT_GE(kept, 6);
-  EXPECT_LT(kept, 36);
-  EXPECT_EQ(kept % 3, 0);  // whole seeds only
+  EXPECT_GE(kept, 8);
+  EXPECT_LT(kept, 48);
+  EXPECT_EQ(kept % 4, 0);  // whole seeds only
   // Merging now says what is missing.
   const testing::CommandRun early = testing::RunCommand(kCli + " merge " + shard);
   EXPECT_EQ(early.exit_code, 2);
@@ -191,7 +191,7 @@ TEST(Outputs, AnInterruptedCampaignKeepsItsSeedsAndResumes) {
       testing::RunCommand(kCli + " montecarlo " + scenario +
                           " --seeds 12 --jobs 2 --resume --out " + (dir / "mc").string());
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  EXPECT_EQ(WholeRows(shard), 36);
+  EXPECT_EQ(WholeRows(shard), 48);
   // The same figures as a campaign never interrupted.
   ASSERT_EQ(testing::RunCommand(kCli + " montecarlo " + scenario + " --seeds 12 --jobs 2 --out " +
                                 (dir / "whole").string())

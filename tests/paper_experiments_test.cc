@@ -86,7 +86,7 @@ TEST_F(MonteCarlo, ShardsMergeToTheUnshardedRun) {
   const Scenario scenario = LoadScenario((dir / "mc.yaml").string());
   const std::vector<MonteCarloRow> all = RunMonteCarlo(
       scenario, {.first_seed = 3, .seeds = 5, .jobs = 2}, (dir / "all").string(), nullptr);
-  ASSERT_EQ(all.size(), 15u);  // 5 seeds x 3 methods
+  ASSERT_EQ(all.size(), 20u);  // 5 seeds x 4 methods
   std::vector<std::string> shard_files;
   for (int shard = 0; shard < 3; ++shard) {
     RunMonteCarlo(scenario, {.first_seed = 3, .seeds = 5, .jobs = 1, .shard = shard, .shards = 3},

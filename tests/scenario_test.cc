@@ -44,7 +44,7 @@ TEST_F(ScenarioRun, EveryMethodTracksTheGroundTruth) {
   EXPECT_EQ(summary.ticks, 2000);
   EXPECT_EQ(summary.steps, 4000);  // 0.5 ms physics, 1 kHz control
   const std::vector<MethodFigures> methods = MethodFiguresOf(summary.json);
-  ASSERT_EQ(methods.size(), 3u);
+  ASSERT_EQ(methods.size(), 4u);  // every method: classic, improved, serial, fused
   for (const MethodFigures& m : methods) {
     EXPECT_LE(m.max_error_rad, 1e-5) << m.method;
     EXPECT_EQ(m.failures, 0) << m.method;
@@ -150,7 +150,7 @@ TEST_F(ScenarioRun, BadFilesGiveClearErrors) {
        "scenario.yaml:2:8: model: no such file: /nonexistent/master.xml"},
       {ShortScenario(
            "controllers: [{builtin: fkm_monitor, params: {methods: [classic, fastest]}}]\n"),
-       "controllers[1].params.methods: unknown method 'fastest' (classic, improved, serial)"},
+       "controllers[1].params.methods: unknown method 'fastest' (classic, improved, serial, fused)"},
       {ShortScenario(
            "controllers: [{builtin: fkm_monitor, params: {methods: [serial, serial]}}]\n"),
        "controllers[1].params.methods: 'serial' is listed twice"},

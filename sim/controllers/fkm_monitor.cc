@@ -12,7 +12,8 @@ namespace spmtwin::sim {
 namespace {
 
 std::unique_ptr<Controller> CreateFkmMonitor(const ControllerContext& context) {
-  FkmMonitorOptions options = ParseFkmMonitorParams(*context.params);
+  FkmMonitorOptions options =
+      ParseFkmMonitorParams(*context.params, context.joint_reading_std_rad);
   options.log_solve_time = context.log_wall_clock;
   return std::make_unique<FkmMonitor>(*context.geometry, context.model, context.joint_readings,
                                       options);
@@ -25,7 +26,8 @@ const ControllerPlugin kFkmMonitorPlugin = {
     "the forward models on the master's sensors, compared with the simulated ground truth",
     CreateFkmMonitor};
 
-FkmMonitorOptions ParseFkmMonitorParams(ControllerParams& params) {
+FkmMonitorOptions ParseFkmMonitorParams(ControllerParams& params,
+                                        const kin::MasterJointArray* reading_std_rad) {
   FkmMonitorOptions options;
   const std::vector<std::string> names = params.Strings("methods");
   if (params.Has("methods")) {
@@ -56,6 +58,29 @@ FkmMonitorOptions ParseFkmMonitorParams(ControllerParams& params) {
   if (!(min_theta_deg >= 0.0 && min_theta_deg <= 90.0))
     params.Fail("phi_min_theta_deg", "must be in [0, 90] deg");
   options.phi_min_theta_rad = min_theta_deg * kin::kDegToRad;
+  // The fused method's joints, each weighted by its sensor's random error.
+  const kin::MasterJointArray realistic = kin::FusedFkmOptions::DefaultFusedReadingStd();
+  const double realistic_passive = realistic[kin::Index(kin::MasterJoint::k2B)];
+  std::vector<std::string> fused_names = params.Strings("fused_joints");
+  if (!params.Has("fused_joints")) fused_names = {"t1A", "t1B", "t1C", "t2B", "t3B"};
+  options.fused.reading_std_rad.fill(0.0);
+  for (const std::string& name : fused_names) {
+    const auto column = std::find(kin::kMasterJointColumns.begin(), kin::kMasterJointColumns.end(),
+                                  name);
+    if (column == kin::kMasterJointColumns.end() || name == "t2A" || name == "t3A" ||
+        name == "t4A" || name == "t5A") {
+      params.Fail("fused_joints", "'" + name +
+                                      "' is not a joint the fused method can use (t1A, t1B, t2B, "
+                                      "t3B, t1C, t2C, t3C)");
+    }
+    const std::size_t j = static_cast<std::size_t>(column - kin::kMasterJointColumns.begin());
+    if (options.fused.reading_std_rad[j] > 0.0)
+      params.Fail("fused_joints", "'" + name + "' is listed twice");
+    const double sensed = reading_std_rad != nullptr ? (*reading_std_rad)[j] : 0.0;
+    options.fused.reading_std_rad[j] =
+        sensed > 0.0 ? sensed : (realistic[j] > 0.0 ? realistic[j] : realistic_passive);
+  }
+  if (fused_names.size() < 3) params.Fail("fused_joints", "needs at least 3 joints");
   return options;
 }
 
@@ -68,6 +93,7 @@ FkmMonitor::FkmMonitor(const kin::MasterGeometry& geometry, const mjModel* model
       stats_(options_.methods.size()) {
   kin::FkmSolverOptions solver_options;
   solver_options.tracking = options_.classic_tracking;
+  solver_options.fused = options_.fused;
   for (kin::FkmMethod method : options_.methods) {
     solvers_.emplace_back(geometry, method, solver_options);
     const std::string m(kin::MethodName(method));
@@ -87,6 +113,7 @@ void FkmMonitor::Update(const ControlTick& /*tick*/, ActuatorCommands& /*command
     sample.residual = result.residual;
     sample.fell_back = solvers_[i].fell_back();
     if (kin::HasValue(result.status)) sample.orientation = kin::CanonicalQuaternion(result.R_0E);
+    sample.covariance_rad2 = result.covariance_rad2;
   }
 }
 
@@ -139,6 +166,19 @@ void FkmMonitor::Record(const ControlTick& tick, LogRow& row) {
     if (options_.log_solve_time) row.Integer(c.solve_ns, std::llround(sample.solve_ns));
     if (options_.methods[i] == kin::FkmMethod::kClassic)
       row.Integer("classic_fell_back", sample.fell_back ? 1 : 0);
+    if (options_.methods[i] == kin::FkmMethod::kFused) {
+      double nees = NAN;
+      if (has_value) {  // e: the rotation vector from the answer to the truth, base frame
+        const Eigen::AngleAxisd e(truth * q.conjugate());
+        const Eigen::Vector3d e_vec = e.angle() * e.axis();
+        nees = e_vec.dot(sample.covariance_rad2.ldlt().solve(e_vec));
+        if (std::isfinite(nees)) {
+          st.nees_sum += nees;
+          ++st.nees_count;
+        }
+      }
+      row.Number("fused_nees", nees);
+    }
   }
 }
 
@@ -184,6 +224,11 @@ void FkmMonitor::Summarize(SummaryWriter& summary) const {
     summary.Number("phi_error_mean_deg", phi_mean * kin::kRadToDeg);
     summary.Number("phi_error_std_deg", phi_std * kin::kRadToDeg);
     summary.Integer("phi_ticks", st.phi_count);
+    if (options_.methods[i] == kin::FkmMethod::kFused) {
+      // Its own covariance against its error: 3 on average when honest (ticks are not
+      // independent: a run's mean is not a Monte Carlo's).
+      summary.Number("nees_mean", st.nees_count > 0 ? st.nees_sum / static_cast<double>(st.nees_count) : NAN);
+    }
     summary.Number("median_solve_ns", kin::Median(st.solve_ns));
     summary.Number("max_solve_ns", st.solve_ns.empty()
                                        ? 0.0

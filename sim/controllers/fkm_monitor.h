@@ -13,7 +13,12 @@
 // own deflection included), phi_min_theta_deg (default 5: phi's statistics leave out the
 // ticks whose true nutation is below this; at theta = 0, phi is undefined and near it an
 // orientation error e moves phi by up to e / sin(theta); with 0 every tick counts, phi
-// taken by docs/CONVENTIONS.md's extraction, which gives phi = 0 at theta = 0 exactly).
+// taken by docs/CONVENTIONS.md's extraction, which gives phi = 0 at theta = 0 exactly),
+// fused_joints (the joints the fused method fits, default [t1A, t1B, t1C, t2B, t3B]; each
+// weighted by its sensor's reading std, kin::ReadingStd, or the realistic sensors' when the
+// scenario's sensors are exact). The fused method also logs `fused_nees` (the normalised
+// estimation error squared e^T P^-1 e of its answer, e the rotation to the truth, P its
+// covariance) and summarises its mean.
 #pragma once
 
 #include <string>
@@ -40,10 +45,13 @@ struct FkmMonitorOptions {
   PhiReference phi_reference = PhiReference::kTruth;
   double phi_min_theta_rad = kPhiMinNutationRad;
   bool log_solve_time = true;  // the `<m>_solve_ns` columns
+  kin::FusedFkmOptions fused;   // the fused method's joints and their readings' std
 };
 
-// Reads the options from the controller's params; errors name the key.
-FkmMonitorOptions ParseFkmMonitorParams(ControllerParams& params);
+// Reads the options from the controller's params; errors name the key. `reading_std_rad`:
+// the sensors' random error per joint (nullptr: exact sensors).
+FkmMonitorOptions ParseFkmMonitorParams(ControllerParams& params,
+                                        const kin::MasterJointArray* reading_std_rad = nullptr);
 
 // One method's answer at one tick.
 struct FkmSample {
@@ -53,6 +61,7 @@ struct FkmSample {
       0.0;  // wall time of the call, by std::chrono::steady_clock (includes ~20 ns of timer)
   double residual = 0.0;
   bool fell_back = false;  // classic tracking: the polynomial was solved
+  Eigen::Matrix3d covariance_rad2 = Eigen::Matrix3d::Zero();  // fused: the answer's covariance
 };
 
 class FkmMonitor : public Controller {
@@ -77,6 +86,8 @@ class FkmMonitor : public Controller {
     double phi_sum = 0.0, phi_sum_squares = 0.0;
     long phi_count = 0;
     long count = 0, failures = 0, near_singular = 0, fallbacks = 0;
+    double nees_sum = 0.0;  // fused
+    long nees_count = 0;
     std::vector<double> solve_ns;
   };
 

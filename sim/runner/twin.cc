@@ -212,6 +212,8 @@ Twin::~Twin() = default;
 
 std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenario) {
   if (!scenario.sensors_enabled) return std::make_unique<MasterSensorStage>(*master_, nullptr);
+  for (std::size_t j = 0; j < kin::kMasterJointCount; ++j)
+    reading_std_rad_[j] = kin::ReadingStd(scenario.sensors.joints[j]);
   auto model = std::make_unique<kin::MasterSensorModel>(scenario.sensors);
   double fixture_error_rad = 0.0;
   if (scenario.calibration.enabled) {
@@ -235,6 +237,7 @@ void Twin::AddController(const io::Scenario& scenario, const io::ControllerSpec&
   context.geometry = &scenario.geometry;
   context.joint_readings = &sensors_->readings();
   context.slave_forces = slave_forces_ ? &slave_forces_->readings() : nullptr;
+  context.joint_reading_std_rad = scenario.sensors_enabled ? &reading_std_rad_ : nullptr;
   context.control_rate_hz = scenario.control_rate_hz;
   context.duration_s = scenario.duration_s;
   context.log_wall_clock = scenario.log_solve_time;

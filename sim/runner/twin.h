@@ -52,6 +52,7 @@ class Twin {
   void AddController(const io::Scenario& scenario, const io::ControllerSpec& spec,
                      ControllerRegistry& registry);
 
+  kin::MasterJointArray reading_std_rad_{};  // the sensors' random error, for controllers
   kin::AsBuiltDevice device_;  // the device simulated (the solvers assume its nominal geometry)
   ModelPtr model_;
   DataPtr data_;

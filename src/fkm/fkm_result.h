@@ -44,8 +44,13 @@ struct FkmResult {
   // for the circle intersection, the sine of half the angle between the line's two
   // intersections with the unit circle. Serial: 1.
   double conditioning = 0.0;
-  // Number of physical assemblies found: 1 for improved and serial.
+  // Number of physical assemblies found: 1 for improved, serial and fused.
   int roots = 0;
+  // The orientation's covariance (rad^2) as a rotation vector in the base frame, R_true =
+  // Exp(e) R_0E with e ~ N(0, covariance): from the methods that estimate it (fused), NaN
+  // from the others.
+  Eigen::Matrix3d covariance_rad2 =
+      Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 // Joint readings beyond this (rad, either sign: about 1600 turns) are no reading of this

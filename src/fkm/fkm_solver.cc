@@ -1,8 +1,10 @@
 #include "src/fkm/fkm_solver.h"
 
 #include <array>
+#include <cmath>
 
 #include "src/fkm/classic_fkm.h"
+#include "src/fkm/fused_fkm.h"
 #include "src/fkm/improved_fkm.h"
 #include "src/fkm/serial_fkm.h"
 
@@ -16,6 +18,7 @@ struct SolverState {
   const MasterGeometry& geometry;
   const FkmSolverOptions& options;
   FkmResult& previous;
+  const FkmResult& before_previous;
   bool& fell_back;
 };
 
@@ -36,18 +39,34 @@ FkmResult SolveSerial(SolverState& s, const MasterJointAngles& q) {
   return SerialFkm(s.geometry, leg == Leg::kC ? q.leg_C : q.leg_B, leg);
 }
 
+FkmResult SolveFused(SolverState& s, const MasterJointAngles& q) {
+  // The seed: the previous answer moved on as much as it moved the tick before (an
+  // extrapolation at constant angular velocity), when both are known and close.
+  FkmResult seed = s.previous;
+  if (HasValue(s.previous.status) && HasValue(s.before_previous.status)) {
+    const Eigen::Matrix3d step = s.previous.R_0E * s.before_previous.R_0E.transpose();
+    if (step.trace() > 1.0 + 2.0 * std::cos(s.options.fkm.tracking_max_step))
+      seed.R_0E = step * s.previous.R_0E;
+  }
+  const FusedFkmResult result = FusedFkm(s.geometry, q, s.options.tracking ? &seed : nullptr,
+                                         s.options.fkm, s.options.fused);
+  s.fell_back = s.options.tracking && result.fell_back;
+  return result;
+}
+
 // The methods: one row each, in the order of FkmMethod.
 struct MethodRow {
   FkmMethod method;
   std::string_view name;
-  std::array<MasterJoint, 4> inputs;  // the first `input_count`; serial: leg B's
+  std::array<MasterJoint, 5> inputs;  // the first `input_count`; serial: leg B's
   std::size_t input_count;
   FkmResult (*solve)(SolverState&, const MasterJointAngles&);
 };
-constexpr std::array<MethodRow, 3> kMethods = {{
+constexpr std::array<MethodRow, 4> kMethods = {{
     {FkmMethod::kClassic, "classic", {J::k1A, J::k1B, J::k1C}, 3, SolveClassic},
     {FkmMethod::kImproved, "improved", {J::k1A, J::k1B, J::k1C, J::k3B}, 4, SolveImproved},
     {FkmMethod::kSerial, "serial", {J::k1B, J::k2B, J::k3B}, 3, SolveSerial},
+    {FkmMethod::kFused, "fused", {J::k1A, J::k1B, J::k2B, J::k3B, J::k1C}, 5, SolveFused},
 }};
 constexpr std::array<MasterJoint, 3> kSerialLegCInputs = {J::k1C, J::k2C, J::k3C};
 constexpr std::array<FkmMethod, kMethods.size()> kAllMethods = [] {
@@ -100,17 +119,20 @@ FkmSolver::FkmSolver(const MasterGeometry& geometry, FkmMethod method,
     : geometry_(&geometry),
       method_(method),
       options_(options),
-      previous_(FailedFkmResult(SolveStatus::kInvalidInput)) {}
+      previous_(FailedFkmResult(SolveStatus::kInvalidInput)),
+      before_previous_(previous_) {}
 
 FkmResult FkmSolver::Solve(const MasterJointAngles& q) {
-  SolverState state{*geometry_, options_, previous_, fell_back_};
+  SolverState state{*geometry_, options_, previous_, before_previous_, fell_back_};
   fell_back_ = false;
-  previous_ = RowOf(method_).solve(state, q);
+  FkmResult result = RowOf(method_).solve(state, q);
+  before_previous_ = previous_;
+  previous_ = result;
   return previous_;
 }
 
 void FkmSolver::Reset() {
-  previous_ = FailedFkmResult(SolveStatus::kInvalidInput);
+  previous_ = before_previous_ = FailedFkmResult(SolveStatus::kInvalidInput);
   fell_back_ = false;
 }
 

@@ -11,22 +11,25 @@
 
 #include "src/core/joint_angles.h"
 #include "src/fkm/fkm_result.h"
+#include "src/fkm/fused_fkm.h"
 #include "src/master/master_geometry.h"
 
 namespace spmtwin::kin {
 
-// The paper's three methods (section 4; docs/CONVENTIONS.md, "The three forward models").
-enum class FkmMethod { kClassic, kImproved, kSerial };
+// The paper's three methods (section 4; docs/CONVENTIONS.md, "The forward models") and the
+// fused one (src/fkm/fused_fkm.h): every sensor in one weighted least-squares fit.
+enum class FkmMethod { kClassic, kImproved, kSerial, kFused };
 
 // Every method, in the order of the enum.
 std::span<const FkmMethod> AllFkmMethods();
-// "classic", "improved", "serial": the names in files, logs and on the command line.
+// "classic", "improved", "serial", "fused": the names in files, logs and on the command line.
 std::string_view MethodName(FkmMethod method);
 // The method of that name, or nothing.
 std::optional<FkmMethod> ParseFkmMethod(std::string_view name);
-// "classic, improved, serial", for messages that list the choices.
+// "classic, improved, serial, fused", for messages that list the choices.
 std::string FkmMethodNames();
-// The joints whose readings the method uses (the serial method on `serial_leg`).
+// The joints whose readings the method uses (the serial method on `serial_leg`; the fused
+// method with its default options: FusedInputs gives them for others).
 std::span<const MasterJoint> FkmInputs(FkmMethod method, Leg serial_leg = Leg::kB);
 
 struct FkmSolverOptions {
@@ -35,6 +38,9 @@ struct FkmSolverOptions {
   bool tracking = true;
   Leg serial_leg = Leg::kB;  // serial: the RRR leg carrying the sensors (B or C)
   FkmOptions fkm;
+  // Fused: the joints it fuses and their readings' std; from the previous answer when
+  // `tracking`, else from leg B's serial chain.
+  FusedFkmOptions fused;
 };
 
 // Runs one method on successive joint readings. Keeps a pointer to `geometry`, which must
@@ -51,15 +57,16 @@ class FkmSolver {
 
   FkmMethod method() const { return method_; }
   const FkmSolverOptions& options() const { return options_; }
-  // Classic with tracking: whether the last Solve solved the polynomial (Newton from the
-  // previous answer failed, jumped branch, or had no previous answer). False otherwise.
+  // Classic (fused) with tracking: whether the last Solve solved the polynomial (started
+  // from a closed form) because Newton (Gauss-Newton) from the previous answer failed,
+  // jumped branch, or had no previous answer. False otherwise.
   bool fell_back() const { return fell_back_; }
 
  private:
   const MasterGeometry* geometry_;
   FkmMethod method_;
   FkmSolverOptions options_;
-  FkmResult previous_;
+  FkmResult previous_, before_previous_;
   bool fell_back_ = false;
 };
 

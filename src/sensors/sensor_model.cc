@@ -10,6 +10,11 @@
 
 namespace spmtwin::kin {
 
+double ReadingStd(const JointSensorSpec& spec) {
+  const double step = spec.counts_per_rev > 0.0 ? 2.0 * kPi / spec.counts_per_rev : 0.0;
+  return std::sqrt(spec.noise_std_rad * spec.noise_std_rad + step * step / 12.0);
+}
+
 MasterSensorSpec RealisticMasterSensors(std::uint32_t seed) {
   MasterSensorSpec spec;
   spec.seed = seed;

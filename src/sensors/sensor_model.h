@@ -53,6 +53,11 @@ struct MasterSensorSpec {
   const JointSensorSpec& operator[](MasterJoint joint) const { return joints[Index(joint)]; }
 };
 
+// The std (rad) of one reading's random error: Gaussian noise and the quantisation's
+// uniform error, sqrt(noise^2 + step^2 / 12). Not the systematic errors (bias left by the
+// calibration, harmonic, play, delay).
+double ReadingStd(const JointSensorSpec& spec);
+
 // The sensors a device of this kind would have (README, "Sensors"): 17-bit-class optical
 // encoders behind the base motors (theta1A, theta1B, theta1C: 2^17 counts/rev after the
 // capstan, noise 0.002 deg); small 12-bit magnetic encoders on the passive joints (4096

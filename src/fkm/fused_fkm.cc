@@ -1,0 +1,346 @@
+#include "src/fkm/fused_fkm.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+#include "src/fkm/classic_fkm.h"
+#include "src/fkm/serial_fkm.h"
+#include "src/math/fast_trig.h"
+#include "src/math/rotation.h"
+#include "src/math/spherical_rrr.h"
+
+namespace spmtwin::kin {
+namespace {
+
+using J = MasterJoint;
+constexpr double kDeg = M_PI / 180.0;
+
+bool LegUsed(const MasterJointArray& used, J first) {
+  const std::size_t i = Index(first);
+  return used[i] > 0.0 || used[i + 1] > 0.0 || used[i + 2] > 0.0;
+}
+
+bool LegFullyUsed(const MasterJointArray& used, J first) {
+  const std::size_t i = Index(first);
+  return used[i] > 0.0 && used[i + 1] > 0.0 && used[i + 2] > 0.0;
+}
+
+bool IsLegAPassive(J joint) {
+  return joint == J::k2A || joint == J::k3A || joint == J::k4A || joint == J::k5A;
+}
+
+// Exp(delta) R: the rotation by the rotation vector delta (base frame) after R (Rodrigues;
+// its coefficients by their series below 1e-2 rad, exact to rounding there).
+Eigen::Matrix3d RotateBy(const Eigen::Vector3d& delta, const Eigen::Matrix3d& R) {
+  const double angle_squared = delta.squaredNorm();
+  double a, b;  // sin(t) / t and (1 - cos(t)) / t^2
+  if (angle_squared < 1e-4) {
+    const double t2 = angle_squared;
+    a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0));
+    b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
+  } else {
+    const double t = std::sqrt(angle_squared);
+    a = std::sin(t) / t;
+    b = (1.0 - std::cos(t)) / angle_squared;
+  }
+  Eigen::Matrix3d K;
+  K << 0.0, -delta.z(), delta.y(), delta.z(), 0.0, -delta.x(), -delta.y(), delta.x(), 0.0;
+  return R + a * (K * R) + b * (K * (K * R));
+}
+
+// atan2(s, c), for a residual: exact to rounding, with a polynomial when |s| << c (the
+// usual case near the answer) instead of the library's atan2 (~40 ns).
+double ResidualAngle(double s, double c) {
+  if (c > 0.0 && std::abs(s) < 0.1 * c) {
+    const double t = s / c, t2 = t * t;
+    // atan(t) to t^15 (truncation < 0.1^17 / 17 relative)
+    return t * (1.0 + t2 * (-1.0 / 3 + t2 * (1.0 / 5 + t2 * (-1.0 / 7 + t2 * (1.0 / 9 +
+               t2 * (-1.0 / 11 + t2 * (1.0 / 13 + t2 * (-1.0 / 15))))))));
+  }
+  return std::atan2(s, c);
+}
+
+// The rows of [u1 u2 u3]^-1: d(theta1, theta2, theta3)/d(omega) of a spherical RRR chain.
+void RrrRateRows(const Eigen::Vector3d& u1, const Eigen::Vector3d& u2, const Eigen::Vector3d& u3,
+                 Eigen::Ref<Eigen::Matrix<double, 3, 3>> rows) {
+  const Eigen::Vector3d c23 = u2.cross(u3), c31 = u3.cross(u1), c12 = u1.cross(u2);
+  const double inverse_det = 1.0 / u1.dot(c23);
+  rows.row(0) = c23.transpose() * inverse_det;
+  rows.row(1) = c31.transpose() * inverse_det;
+  rows.row(2) = c12.transpose() * inverse_det;
+}
+
+// The measurement model at R as the cosine and sine of each used joint's angle (no
+// trigonometry) and H. False when a leg cannot reach R.
+struct Measurement {
+  MasterJointArray cos_h{}, sin_h{};
+  Eigen::Matrix<double, kMasterJointCount, 3> H;
+};
+
+bool MeasureAt(const MasterGeometry& geometry, const Eigen::Matrix3d& R_0E,
+               const MasterJointArray& used, Measurement& out) {
+  if (used[Index(J::k1A)] > 0.0) {
+    const Eigen::Vector3d Z5A = R_0E * geometry.v_A_E();
+    const double in_plane_squared = Z5A.x() * Z5A.x() + Z5A.y() * Z5A.y();
+    if (in_plane_squared < 1e-18) return false;  // Z5A vertical: theta1A undefined
+    const double in_plane = std::sqrt(in_plane_squared);
+    // theta1A = atan2(y, x) of Z5A (the fork side), which moves as omega x Z5A.
+    out.cos_h[Index(J::k1A)] = Z5A.x() / in_plane;
+    out.sin_h[Index(J::k1A)] = Z5A.y() / in_plane;
+    out.H.row(Index(J::k1A)) << -Z5A.z() * Z5A.x() / in_plane_squared,
+        -Z5A.z() * Z5A.y() / in_plane_squared, 1.0;
+  }
+  for (Leg leg : {Leg::kB, Leg::kC}) {
+    const J first = leg == Leg::kB ? J::k1B : J::k1C;
+    if (!LegUsed(used, first)) continue;
+    // Leg k's inverse on its working mode's branch alone (SphericalRrrInverse solves both),
+    // theta1's cosine and sine by the angle sum.
+    const RrrLegConstants& constants = geometry.rrr_leg(leg);
+    const SphericalRrrChain& chain = constants.chain;
+    const Eigen::Matrix3d R_before_tail = R_0E * chain.R_tail.transpose();
+    const Eigen::Vector3d u3 = R_before_tail.col(2);
+    const Eigen::Vector3d w = chain.R_base.transpose() * u3;
+    const double radius = std::sqrt(w.x() * w.x() + w.y() * w.y());  // |w| = 1: no overflow
+    if (radius < 1e-12) return false;
+    double ratio = (chain.cos_b - chain.cos_a * w.z()) / (chain.sin_a * radius);
+    if (std::abs(ratio) > 1.0 + 1e-12) return false;
+    ratio = std::clamp(ratio, -1.0, 1.0);
+    // t1 = phase + offset (branch +1) or phase + pi - offset (branch -1), with
+    // (cos, sin)(phase) = (w_x, w_y) / radius and sin(offset) = ratio.
+    const double cos_phase = w.x() / radius, sin_phase = w.y() / radius;
+    const double cos_offset =
+        std::sqrt(1.0 - ratio * ratio) * (constants.working_mode > 0 ? 1.0 : -1.0);
+    const double cos_t1 = cos_phase * cos_offset - sin_phase * ratio;
+    const double sin_t1 = sin_phase * cos_offset + cos_phase * ratio;
+    const std::size_t i = Index(first);
+    out.cos_h[i] = cos_t1;
+    out.sin_h[i] = sin_t1;
+    Eigen::Matrix3d R_1 = chain.R_base;
+    MultiplyRz(R_1, cos_t1, sin_t1);
+    MultiplyRx(R_1, chain.cos_a, chain.sin_a);
+    if (used[i + 1] > 0.0 || used[i + 2] > 0.0) {
+      // Rz(t2) Rx(b) Rz(t3) = R_1^T R R_tail^T: its third column and row give t2 and t3.
+      const Eigen::Matrix3d M = R_1.transpose() * R_before_tail;
+      out.sin_h[i + 1] = M(0, 2) / chain.sin_b;
+      out.cos_h[i + 1] = -M(1, 2) / chain.sin_b;
+      out.sin_h[i + 2] = M(2, 0) / chain.sin_b;
+      out.cos_h[i + 2] = M(2, 1) / chain.sin_b;
+    }
+    RrrRateRows(chain.R_base.col(2), R_1.col(2), u3,
+                out.H.block<3, 3>(static_cast<Eigen::Index>(i), 0));
+  }
+  return true;
+}
+
+// The used joints, their weights and the readings' sines and cosines.
+struct Readings {
+  std::array<std::size_t, kMasterJointCount> index{};
+  int count = 0;
+  MasterJointArray value{}, weight{}, cos_q{}, sin_q{};
+};
+
+struct Solve {
+  bool converged = false;
+  double travel = 0.0;  // the steps' sum: a bound on the angle from the seed
+  Eigen::Matrix3d R;
+  Eigen::Matrix3d information;  // H^T W H
+  Eigen::Matrix3d covariance;   // its inverse
+  MasterJointArray residual{};  // q - h(R) at the answer (predicted from the last step)
+  int iterations = 0;
+};
+
+// Gauss-Newton from R0. Converged when the error left after a step is predicted below
+// options.step_tolerance_rad: after the first step d_0, from its square (convergence is
+// quadratic on consistent readings; on noisy ones the error left is a fraction of the step
+// of the order of the residuals, ~1e-4 with these sensors); after step d_k, from the last
+// two as if convergence were only linear, |d_k|^2 / |d_(k-1)| (an upper bound of the
+// quadratic |d_k|^3 / |d_(k-1)|^2).
+Solve GaussNewton(const MasterGeometry& geometry, const Readings& r, const Eigen::Matrix3d& R0,
+                  const FusedFkmOptions& options) {
+  Solve s;
+  s.R = R0;
+  Measurement at;
+  double previous_step = 0.0;
+  for (int it = 0; it < options.max_iterations; ++it) {
+    if (!MeasureAt(geometry, s.R, r.weight, at)) return s;
+    Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (int k = 0; k < r.count; ++k) {
+      const std::size_t j = r.index[static_cast<std::size_t>(k)];
+      // q - h from their sines and cosines: sin(q - h), cos(q - h).
+      s.residual[j] = ResidualAngle(r.sin_q[j] * at.cos_h[j] - r.cos_q[j] * at.sin_h[j],
+                                    r.cos_q[j] * at.cos_h[j] + r.sin_q[j] * at.sin_h[j]);
+      const Eigen::Vector3d h = at.H.row(static_cast<Eigen::Index>(j)).transpose();
+      N.noalias() += (r.weight[j] * h) * h.transpose();
+      b.noalias() += (r.weight[j] * s.residual[j]) * h;
+    }
+    // N is 3 x 3 and its inverse is the covariance: invert it once (cofactors).
+    bool invertible = false;
+    double det = 0.0;
+    N.computeInverseAndDetWithCheck(s.covariance, det, invertible, 0.0);
+    if (!invertible || !(det > 0.0)) return s;
+    const Eigen::Vector3d delta = s.covariance * b;
+    if (!delta.allFinite()) return s;
+    s.R = RotateBy(delta, s.R);
+    const double step = delta.norm();
+    s.travel += step;
+    s.information = N;
+    s.iterations = it + 1;
+    for (int k = 0; k < r.count; ++k) {
+      const std::size_t j = r.index[static_cast<std::size_t>(k)];
+      s.residual[j] -= at.H.row(static_cast<Eigen::Index>(j)).dot(delta);
+    }
+    const bool converged =
+        it == 0 ? step * step < options.step_tolerance_rad
+                : step < 1e-4 && step * step < options.step_tolerance_rad * previous_step;
+    if (converged) {
+      s.converged = true;
+      return s;
+    }
+    previous_step = step;
+  }
+  return s;
+}
+
+}  // namespace
+
+MasterJointArray FusedFkmOptions::DefaultFusedReadingStd() {
+  // RealisticMasterSensors: sqrt(noise^2 + step^2 / 12) (tests check it against ReadingStd).
+  const auto reading_std = [](double noise_deg, double counts_per_rev) {
+    const double step = 2.0 * M_PI / counts_per_rev;
+    return std::sqrt(noise_deg * kDeg * noise_deg * kDeg + step * step / 12.0);
+  };
+  MasterJointArray std_rad{};
+  for (J joint : kBaseJoints) std_rad[Index(joint)] = reading_std(0.002, 131072.0);
+  std_rad[Index(J::k2B)] = std_rad[Index(J::k3B)] = reading_std(0.03, 4096.0);
+  return std_rad;
+}
+
+std::vector<MasterJoint> FusedInputs(const FusedFkmOptions& options) {
+  std::vector<MasterJoint> joints;
+  for (std::size_t j = 0; j < kMasterJointCount; ++j) {
+    const double s = options.reading_std_rad[j];
+    if (!IsLegAPassive(static_cast<J>(j)) && std::isfinite(s) && s > 0.0)
+      joints.push_back(static_cast<J>(j));
+  }
+  return joints;
+}
+
+bool FusedMeasurementAt(const MasterGeometry& geometry, const Eigen::Matrix3d& R_0E,
+                        const MasterJointArray& used, FusedMeasurement& out) {
+  Measurement at;
+  if (!MeasureAt(geometry, R_0E, used, at)) return false;
+  for (std::size_t j = 0; j < kMasterJointCount; ++j) {
+    out.h[j] = used[j] > 0.0 ? std::atan2(at.sin_h[j], at.cos_h[j]) : 0.0;
+    if (used[j] > 0.0) {
+      out.H.row(static_cast<Eigen::Index>(j)) = at.H.row(static_cast<Eigen::Index>(j));
+    } else {
+      out.H.row(static_cast<Eigen::Index>(j)).setZero();
+    }
+  }
+  return true;
+}
+
+FusedFkmResult FusedFkm(const MasterGeometry& geometry, const MasterJointAngles& q,
+                        const FkmResult* seed, const FkmOptions& fkm_options,
+                        const FusedFkmOptions& options) {
+  FusedFkmResult result;
+  static_cast<FkmResult&>(result) = FailedFkmResult(SolveStatus::kInvalidInput);
+  Readings readings;
+  readings.value = ToArray(q);
+  for (std::size_t j = 0; j < kMasterJointCount; ++j) {
+    const double s = options.reading_std_rad[j];
+    if (IsLegAPassive(static_cast<J>(j)) || !std::isfinite(s) || s <= 0.0) continue;
+    if (!IsJointReading(readings.value[j])) return result;  // kInvalidInput
+    readings.weight[j] = 1.0 / (s * s);
+    const SinCosValue trig = SinCos(readings.value[j]);
+    readings.sin_q[j] = trig.sin;
+    readings.cos_q[j] = trig.cos;
+    readings.index[static_cast<std::size_t>(readings.count++)] = j;
+  }
+  result.readings_used = readings.count;
+  if (readings.count < 3) return result;
+  const MasterJointArray& weight = readings.weight;
+
+  // The seeds, in order: the caller's, then closed forms on the device's branch (each made
+  // only when the one before was rejected).
+  const bool tracked = seed != nullptr && HasValue(seed->status);
+  const auto make_seed = [&](int k, Eigen::Matrix3d& R0) {
+    if (k == 0) {
+      if (!tracked) return false;
+      // Made a rotation again: a product of answers (an extrapolated seed) drifts from
+      // orthonormal, and Gauss-Newton keeps what it is given.
+      R0 = Eigen::Quaterniond(seed->R_0E).normalized().toRotationMatrix();
+      return true;
+    }
+    if (k == 1) {  // leg B's (else C's) serial chain
+      for (Leg leg : {Leg::kB, Leg::kC}) {
+        const J first = leg == Leg::kB ? J::k1B : J::k1C;
+        if (!LegFullyUsed(weight, first)) continue;
+        const std::size_t i = Index(first);
+        const FkmResult serial = SerialFkm(
+            geometry, {readings.value[i], readings.value[i + 1], readings.value[i + 2]}, leg);
+        if (!HasValue(serial.status)) return false;
+        R0 = serial.R_0E;
+        return true;
+      }
+      return false;
+    }
+    // k == 2: the classic model on the base encoders
+    if (weight[Index(J::k1A)] <= 0.0 || weight[Index(J::k1B)] <= 0.0 ||
+        weight[Index(J::k1C)] <= 0.0)
+      return false;
+    const ClassicFkmResult classic = ClassicFkm(geometry, BaseAnglesOf(q), std::nullopt, fkm_options);
+    if (!HasValue(classic.status)) return false;
+    R0 = classic.R_0E;
+    return true;
+  };
+
+  Eigen::Matrix3d seed_R;
+  for (int k = 0; k < 3; ++k) {
+    if (!make_seed(k, seed_R)) continue;
+    const Solve s = GaussNewton(geometry, readings, seed_R, options);
+    if (!s.converged) continue;
+    bool fits = true;
+    double largest = 0.0, chi_square = 0.0;
+    for (int n = 0; n < readings.count; ++n) {
+      const std::size_t j = readings.index[static_cast<std::size_t>(n)];
+      const double r = std::abs(s.residual[j]);
+      largest = std::max(largest, r);
+      chi_square += weight[j] * r * r;
+      if (r > std::max(options.max_residual_sigmas * options.reading_std_rad[j], 1e-3))
+        fits = false;
+    }
+    // From the caller's seed, a long way means another branch (as classic tracking does).
+    if (k == 0 && s.travel > fkm_options.tracking_max_step) fits = false;
+    if (!fits) continue;
+    // The information's eigenvalues: their product over the cube of their mean.
+    const double det = s.information.determinant(), mean = s.information.trace() / 3.0;
+    result.conditioning = det > 0.0 && mean > 0.0 ? det / (mean * mean * mean) : 0.0;
+    result.status = result.conditioning < fkm_options.near_singular_threshold
+                        ? SolveStatus::kNearSingular
+                        : SolveStatus::kOk;
+    result.R_0E = s.R;
+    result.covariance_rad2 = s.covariance;
+    // Leg B's angles at the answer: the readings less their residuals, where read.
+    const std::size_t b = Index(J::k1B);
+    const auto at_answer = [&](std::size_t j) {
+      return weight[j] > 0.0 ? WrapAngle(readings.value[j] - s.residual[j]) : NAN;
+    };
+    result.chain_angles = {at_answer(b), at_answer(b + 1), at_answer(b + 2)};
+    result.residual = largest;
+    result.chi_square = chi_square;
+    result.roots = 1;
+    result.iterations = s.iterations;
+    result.fell_back = k != 0;
+    return result;
+  }
+  static_cast<FkmResult&>(result) = FailedFkmResult(SolveStatus::kNoRealRoot);
+  result.fell_back = true;
+  return result;
+}
+
+}  // namespace spmtwin::kin

@@ -1,0 +1,70 @@
+// Fused forward kinematic model (a fourth method, beyond the paper's three): the platform
+// orientation that best fits every sensed joint in the weighted least-squares sense,
+//   R* = argmin_R  sum_j ((q_j - h_j(R)) / sigma_j)^2,
+// h_j the inverse kinematics of joint j (leg A's theta1A; legs B and C's three angles each), sigma_j its reading's standard deviation. Gauss-Newton on the rotation
+// (R <- Exp(delta) R, delta a rotation vector in the base frame) from a seed, with the
+// joint rates as the Jacobian: omega = sum_i thetadot_ik Z_ik along each RRR leg, so
+// d(theta_k)/d(omega) = [Z1k Z2k Z3k]^-1, and d(theta1A)/d(omega) from Z5A = R v_A.
+// It returns the orientation's covariance (H^T W H)^-1 with the pose: honest when the
+// readings' errors are independent, zero-mean and of the stated sigmas (noise and
+// quantisation), not for offsets, play or harmonics the sigmas do not describe.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "src/core/joint_angles.h"
+#include "src/fkm/fkm_result.h"
+#include "src/master/master_geometry.h"
+
+namespace spmtwin::kin {
+
+struct FusedFkmOptions {
+  // Each joint's reading std (rad), in the order of MasterJoint; a joint with 0 (or a
+  // non-finite value) is not used; leg A's passive joints t2A..t5A are never used (no
+  // sensor of this device reads them). Default: the base encoders and leg B's passive
+  // encoders of RealisticMasterSensors (their noise and quantisation, ReadingStd).
+  MasterJointArray reading_std_rad = DefaultFusedReadingStd();
+  int max_iterations = 6;
+  // Converged when the error predicted after a step is below this (rad; see fused_fkm.cc).
+  double step_tolerance_rad = 1e-12;
+  // A solution whose largest reading residual |q_j - h_j(R)| exceeds this many sigmas (and
+  // 1e-3 rad) is on the wrong branch or the readings are inconsistent: the seed is dropped
+  // and the solve restarts from leg B's (else C's) serial chain, else the classic model.
+  double max_residual_sigmas = 50.0;
+
+  static MasterJointArray DefaultFusedReadingStd();
+};
+
+// The joints `options` uses, in the order of MasterJoint.
+std::vector<MasterJoint> FusedInputs(const FusedFkmOptions& options);
+
+struct FusedFkmResult : FkmResult {
+  int iterations = 0;        // Gauss-Newton steps taken in the solve that was kept
+  bool fell_back = false;    // the seed was dropped (none, or its solve was rejected)
+  double chi_square = 0.0;   // sum of the squared weighted residuals at the answer
+  int readings_used = 0;     // m: the joints fused (chi_square has m - 3 degrees of freedom)
+};
+
+// The fused orientation from the readings `q` (only the joints with a std are read), from
+// `seed` when it has a value (e.g. the previous tick's answer), else from a serial chain.
+// Status: kInvalidInput for a used reading that is not finite or fewer than 3 readings;
+// kUnreachable when no orientation of the device fits (every restart rejected);
+// kNearSingular when the information matrix is ill-conditioned; else kOk. `conditioning`
+// is the product of H^T W H's eigenvalues over the cube of their mean, det / (trace/3)^3
+// (1 isotropic, 0 singular); `residual` the largest |q_j - h_j(R)| (rad).
+FusedFkmResult FusedFkm(const MasterGeometry& geometry, const MasterJointAngles& q,
+                        const FkmResult* seed, const FkmOptions& fkm_options,
+                        const FusedFkmOptions& options);
+
+// The measurement model at R: every used joint's angle h_j(R) and its row dh_j/d(omega) of
+// H (base frame). False when a leg cannot reach R. Exposed for tests and identification.
+struct FusedMeasurement {
+  MasterJointArray h{};
+  Eigen::Matrix<double, kMasterJointCount, 3> H;
+};
+bool FusedMeasurementAt(const MasterGeometry& geometry, const Eigen::Matrix3d& R_0E,
+                        const MasterJointArray& used, FusedMeasurement& out);
+
+}  // namespace spmtwin::kin
