@@ -140,7 +140,7 @@ BENCHMARK(BM_SolverTracking)->Arg(0)->Arg(3);
 // it: what python/bench_fkm.py compares spmtwin.fkm with.
 void BM_FkmSolver(benchmark::State& state) {
   const FkmMethod method = static_cast<FkmMethod>(state.range(0));
-  FkmSolver solver(MasterGeometry::Default(), method);
+  FkmSolver solver(MasterGeometry::Default(), method, {.tracking = false});  // as bench_fkm.py
   const auto& inputs = RandomInputs();
   std::size_t i = 0;
   for (auto _ : state) {

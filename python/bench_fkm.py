@@ -3,8 +3,8 @@
 
   PYTHONPATH=build/python /usr/bin/python3 python/bench_fkm.py [--benchmark build/bench/fkm_benchmark]
 
-Times spmtwin.fkm over 100,000 poses (each method; classic without tracking, i.e. the full
-polynomial solve) as the median of 5 repetitions, runs the Google Benchmark of the same
+Times spmtwin.fkm over 100,000 poses (each method without tracking: classic solves the full
+polynomial, fused starts from leg B's serial chain) as the median of 5 repetitions, runs the Google Benchmark of the same
 entry point in C++ (BM_FkmSolver: FkmSolver::Solve and the quaternion, 4096 random workspace
 poses; --benchmark_repetitions=5, medians) and prints the ratio per method. The issue's
 target: the vectorised call costs less than 2x the C++ per-pose time.
@@ -21,7 +21,8 @@ import numpy as np
 import spmtwin
 
 # The C++ benchmark of the same entry point (FkmSolver, quaternion out), per method.
-CPP = {"classic": "BM_FkmSolver/0", "improved": "BM_FkmSolver/1", "serial": "BM_FkmSolver/2"}
+CPP = {"classic": "BM_FkmSolver/0", "improved": "BM_FkmSolver/1", "serial": "BM_FkmSolver/2",
+       "fused": "BM_FkmSolver/3"}
 
 
 def poses(n, seed=1):

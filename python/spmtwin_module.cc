@@ -4,6 +4,7 @@
 //   q, status = spmtwin.ikm(g, quaternions)     N x 4 (w, x, y, z) -> N x 11 model angles
 //                                               (status: int8 codes, spmtwin.STATUS[code] the name)
 //   quat, status = spmtwin.fkm(g, "classic", joints, track=False)   N x 11 -> N x 4
+//   quat, cov, status = spmtwin.fkm(g, "fused", joints, covariance=True)   + N x 3 x 3
 //   J, dexterity, status = spmtwin.jacobian(g, quaternions)         N x 3 x 3, N
 //   summary = spmtwin.run_scenario("sim/scenarios/default.yaml", out="out/x")   (a dict)
 //   log = spmtwin.load_log("out/x/log.csv")     {column: numpy array (or list of str)}
@@ -113,8 +114,10 @@ py::tuple Ikm(const MasterGeometry& geometry, const py::object& quaternions) {
 }
 
 py::tuple Fkm(const MasterGeometry& geometry, const std::string& method_name,
-              const py::object& joints, bool track) {
+              const py::object& joints, bool track, bool covariance) {
   const std::optional<spmtwin::kin::FkmMethod> method = spmtwin::kin::ParseFkmMethod(method_name);
+  if (covariance && method != spmtwin::kin::FkmMethod::kFused)
+    throw py::value_error("covariance: only the fused method estimates one");
   if (!method)
     throw py::value_error("method: unknown method '" + method_name + "' (" +
                           spmtwin::kin::FkmMethodNames() + ")");
@@ -127,6 +130,8 @@ py::tuple Fkm(const MasterGeometry& geometry, const std::string& method_name,
   // Only the method's own inputs are read (the other columns may hold anything finite).
   const std::span<const spmtwin::kin::MasterJoint> inputs = spmtwin::kin::FkmInputs(*method);
   Array quaternions({n, py::ssize_t{4}});
+  Array covariances({covariance ? n : py::ssize_t{0}, py::ssize_t{3}, py::ssize_t{3}});
+  double* cov = covariances.mutable_data();
   py::array_t<std::int8_t> codes(n);
   double* out = quaternions.mutable_data();
   std::int8_t* status = codes.mutable_data();
@@ -149,8 +154,12 @@ py::tuple Fkm(const MasterGeometry& geometry, const std::string& method_name,
       } else {
         row[0] = row[1] = row[2] = row[3] = NAN;
       }
+      if (covariance) {  // NaN beside a failed status
+        for (int k = 0; k < 9; ++k) cov[9 * i + k] = r.covariance_rad2(k / 3, k % 3);
+      }
     }
   }
+  if (covariance) return py::make_tuple(quaternions, covariances, codes);
   return py::make_tuple(quaternions, codes);
 }
 
@@ -356,10 +365,11 @@ PYBIND11_MODULE(spmtwin, m) {
       "Inverse kinematics: N x 4 unit quaternions (w, x, y, z) -> (N x 11 joint angles, statuses)");
   m.def(
       "fkm", &Fkm, py::arg("geometry"), py::arg("method"), py::arg("joints"),
-      py::arg("track") = false,
-      "A forward model (classic, improved, serial) over N x 11 joint angles (the method reads its "
-      "own inputs) -> (N x 4 quaternions with w >= 0, statuses); track: rows seeded by the "
-      "previous");
+      py::arg("track") = false, py::arg("covariance") = false,
+      "A forward model (classic, improved, serial, fused) over N x 11 joint angles (the method "
+      "reads its own inputs) -> (N x 4 quaternions with w >= 0, statuses); track: rows seeded by "
+      "the previous; covariance (fused): (quaternions, N x 3 x 3 covariances in rad^2 of the "
+      "rotation vector in the base frame, statuses)");
   m.def("jacobian", &Jacobian, py::arg("geometry"), py::arg("quaternions"),
         "J = A^-1 B (omega = J thetadot) and the dexterity at N orientations -> (N x 3 x 3, N, "
         "statuses)");

@@ -69,8 +69,13 @@ int RunFkm(const FkmCommandOptions& options) {
     for (const char* name : {"status", "qw", "qx", "qy", "qz", "psi", "theta", "phi", "roots"}) {
       header.push_back(name);
     }
+    const bool covariance = options.details && method == kin::FkmMethod::kFused;
     if (options.details) {
       for (const char* name : {"residual", "conditioning", "t2B", "t3B"}) header.push_back(name);
+    }
+    if (covariance) {  // the fused answer's covariance (rad^2, rotation vector, base frame)
+      for (const char* name : {"cov_xx", "cov_xy", "cov_xz", "cov_yy", "cov_yz", "cov_zz"})
+        header.push_back(name);
     }
     csv.Header(header);
 
@@ -87,6 +92,11 @@ int RunFkm(const FkmCommandOptions& options) {
       if (options.details) {
         csv.Number(result.residual).Number(result.conditioning);
         csv.Number(result.chain_angles.theta2).Number(result.chain_angles.theta3);
+      }
+      if (covariance) {
+        const Eigen::Matrix3d& P = result.covariance_rad2;
+        csv.Number(P(0, 0)).Number(P(0, 1)).Number(P(0, 2)).Number(P(1, 1)).Number(P(1, 2));
+        csv.Number(P(2, 2));
       }
       csv.EndRow();
     }
@@ -166,7 +176,8 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
       "fkm",
       "Forward kinematics: platform orientation from joint angles (CSV in, CSV out).\n"
       "Input columns (model angles, rad) by method: classic t1A,t1B,t1C; improved\n"
-      "t1A,t1B,t1C,t3B; serial t1B,t2B,t3B (or t1C,t2C,t3C with --leg C). An `id` column\n"
+      "t1A,t1B,t1C,t3B; serial t1B,t2B,t3B (or t1C,t2C,t3C with --leg C); fused\n"
+      "t1A,t1B,t2B,t3B,t1C (weighted by the realistic sensors' reading std). An `id` column\n"
       "is copied through, others are ignored. Output: id,status,qw,qx,qy,qz,psi,theta,phi,\n"
       "roots (roots: physical assemblies found). A row that cannot be solved gets its\n"
       "status (no_real_root, near_singular, invalid_input) and NaN values; a malformed\n"
@@ -178,13 +189,16 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
       ->required()
       ->check(CLI::IsMember(method_names));
   fkm->add_flag("--track", fkm_options->track,
-                "Classic: seed each row with the previous row's answer (Newton, falling back "
-                "to the polynomial). No effect on improved and serial, whose answer is unique.");
+                "Classic, fused: seed each row with the previous rows' answer (Newton or "
+                "Gauss-Newton, falling back to a full solve). No effect on improved and serial, "
+                "whose answer is unique.");
   fkm->add_option("--leg", fkm_options->leg, "Serial: the RRR leg carrying the sensors (B or C)")
       ->check(CLI::IsMember({"B", "C"}))
       ->default_str("B");
   fkm->add_flag("--details", fkm_options->details,
-                "Also write residual, conditioning and the leg-B passive angles t2B, t3B");
+                "Also write residual, conditioning and the leg-B passive angles t2B, t3B; "
+                "fused: and its covariance cov_xx, cov_xy, cov_xz, cov_yy, cov_yz, cov_zz "
+                "(rad^2, the rotation vector in the base frame)");
   fkm->add_option("--geometry", fkm_options->geometry,
                   "Master geometry YAML (default: the device of docs/CONVENTIONS.md, as in "
                   "models/master_default.yaml)");

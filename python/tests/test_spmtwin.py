@@ -51,7 +51,7 @@ def test_ikm_reproduces_the_reference_joint_angles():
     assert np.max(np.abs(wrapped)) < 1e-9
 
 
-@pytest.mark.parametrize("method", ["classic", "improved", "serial"])
+@pytest.mark.parametrize("method", ["classic", "improved", "serial", "fused"])
 def test_every_forward_model_reproduces_the_reference_poses(method):
     quats, _, _ = reference()
     geometry = spmtwin.Geometry()
@@ -60,6 +60,28 @@ def test_every_forward_model_reproduces_the_reference_poses(method):
     assert all(s in ("ok", "near_singular") for s in names(status))
     assert np.max(angle_between(solved, quats)) < 1e-9
     assert np.all(solved[:, 0] >= 0.0)  # w >= 0, as in the files
+
+
+def test_the_fused_covariance_comes_with_its_pose_and_is_the_command_lines():
+    quats, _, _ = reference()
+    geometry = spmtwin.Geometry()
+    joints, _ = spmtwin.ikm(geometry, quats)
+    solved, cov, status = spmtwin.fkm(geometry, "fused", joints, covariance=True)
+    assert cov.shape == (len(quats), 3, 3) and np.all(status == OK)
+    assert np.allclose(cov, np.transpose(cov, (0, 2, 1)))  # symmetric
+    assert np.all(np.linalg.eigvalsh(cov) > 0.0)           # positive definite
+    with pytest.raises(ValueError, match="covariance: only the fused method"):
+        spmtwin.fkm(geometry, "classic", joints, covariance=True)
+    cli = os.environ.get("SPMTWIN_CLI")
+    if cli is None:
+        pytest.fail("SPMTWIN_CLI is not set (ctest sets it to the spmtwin program)")
+    out = subprocess.run([cli, "fkm", "--method", "fused", "--details", "--in", POSES],
+                         capture_output=True, text=True, check=True).stdout.splitlines()
+    rows = list(csv.DictReader(out))
+    from_cli = np.array([[float(r[k]) for k in ("cov_xx", "cov_xy", "cov_xz", "cov_yy", "cov_yz",
+                                                "cov_zz")] for r in rows])
+    ours = cov[:, [0, 0, 0, 1, 1, 2], [0, 1, 2, 1, 2, 2]]
+    assert np.max(np.abs(ours - from_cli) / np.abs(cov).max()) < 1e-9
 
 
 def test_fkm_equals_the_command_line_to_1e_12():
