@@ -17,6 +17,7 @@ add_library(spmtwin_kin
   fkm/classic_fkm.cc
   fkm/fused_fkm.cc
   fkm/fkm_solver.cc
+  calibration/identification.cc
   slave/slave_kinematics.cc
   teleop/teleop_mapping.cc
   teleop/passivity.cc

@@ -80,10 +80,11 @@ struct Measurement {
   Eigen::Matrix<double, kMasterJointCount, 3> H;
 };
 
-bool MeasureAt(const MasterGeometry& geometry, const Eigen::Matrix3d& R_0E,
+bool MeasureAt(const MasterGeometry& leg_A, const MasterGeometry& leg_B,
+               const MasterGeometry& leg_C, const Eigen::Matrix3d& R_0E,
                const MasterJointArray& used, Measurement& out) {
   if (used[Index(J::k1A)] > 0.0) {
-    const Eigen::Vector3d Z5A = R_0E * geometry.v_A_E();
+    const Eigen::Vector3d Z5A = R_0E * leg_A.v_A_E();
     const double in_plane_squared = Z5A.x() * Z5A.x() + Z5A.y() * Z5A.y();
     if (in_plane_squared < 1e-18) return false;  // Z5A vertical: theta1A undefined
     const double in_plane = std::sqrt(in_plane_squared);
@@ -98,7 +99,7 @@ bool MeasureAt(const MasterGeometry& geometry, const Eigen::Matrix3d& R_0E,
     if (!LegUsed(used, first)) continue;
     // Leg k's inverse on its working mode's branch alone (SphericalRrrInverse solves both),
     // theta1's cosine and sine by the angle sum.
-    const RrrLegConstants& constants = geometry.rrr_leg(leg);
+    const RrrLegConstants& constants = (leg == Leg::kB ? leg_B : leg_C).rrr_leg(leg);
     const SphericalRrrChain& chain = constants.chain;
     const Eigen::Matrix3d R_before_tail = R_0E * chain.R_tail.transpose();
     const Eigen::Vector3d u3 = R_before_tail.col(2);
@@ -165,7 +166,7 @@ Solve GaussNewton(const MasterGeometry& geometry, const Readings& r, const Eigen
   Measurement at;
   double previous_step = 0.0;
   for (int it = 0; it < options.max_iterations; ++it) {
-    if (!MeasureAt(geometry, s.R, r.weight, at)) return s;
+    if (!MeasureAt(geometry, geometry, geometry, s.R, r.weight, at)) return s;
     Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     for (int k = 0; k < r.count; ++k) {
@@ -231,8 +232,14 @@ std::vector<MasterJoint> FusedInputs(const FusedFkmOptions& options) {
 
 bool FusedMeasurementAt(const MasterGeometry& geometry, const Eigen::Matrix3d& R_0E,
                         const MasterJointArray& used, FusedMeasurement& out) {
+  return FusedMeasurementAtPerLeg(geometry, geometry, geometry, R_0E, used, out);
+}
+
+bool FusedMeasurementAtPerLeg(const MasterGeometry& leg_A, const MasterGeometry& leg_B,
+                              const MasterGeometry& leg_C, const Eigen::Matrix3d& R_0E,
+                              const MasterJointArray& used, FusedMeasurement& out) {
   Measurement at;
-  if (!MeasureAt(geometry, R_0E, used, at)) return false;
+  if (!MeasureAt(leg_A, leg_B, leg_C, R_0E, used, at)) return false;
   for (std::size_t j = 0; j < kMasterJointCount; ++j) {
     out.h[j] = used[j] > 0.0 ? std::atan2(at.sin_h[j], at.cos_h[j]) : 0.0;
     if (used[j] > 0.0) {

@@ -66,5 +66,9 @@ struct FusedMeasurement {
 };
 bool FusedMeasurementAt(const MasterGeometry& geometry, const Eigen::Matrix3d& R_0E,
                         const MasterJointArray& used, FusedMeasurement& out);
+// The same with each leg's joints from its own geometry (a device as built).
+bool FusedMeasurementAtPerLeg(const MasterGeometry& leg_A, const MasterGeometry& leg_B,
+                              const MasterGeometry& leg_C, const Eigen::Matrix3d& R_0E,
+                              const MasterJointArray& used, FusedMeasurement& out);
 
 }  // namespace spmtwin::kin

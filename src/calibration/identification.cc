@@ -1,0 +1,388 @@
+#include "src/calibration/identification.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <unsupported/Eigen/NonLinearOptimization>
+
+#include "src/fkm/fused_fkm.h"
+#include "src/fkm/serial_fkm.h"
+#include "src/math/rotation.h"
+
+namespace spmtwin::kin {
+namespace {
+
+using J = MasterJoint;
+
+// Where a named parameter lives.
+struct ParameterRef {
+  std::string name;
+  int offset_joint = -1;              // a zero offset: the joint's index
+  Leg leg = Leg::kB;                  // else a leg's angle error
+  double LegErrors::*field = nullptr;
+};
+
+std::vector<ParameterRef> AllParameters() {
+  std::vector<ParameterRef> all;
+  for (J joint : {J::k1A, J::k1B, J::k2B, J::k3B, J::k1C, J::k2C, J::k3C}) {
+    all.push_back({std::string("offset_") + kMasterJointColumns[Index(joint)],
+                   static_cast<int>(Index(joint))});
+  }
+  const std::pair<const char*, double LegErrors::*> fields[] = {
+      {"alpha", &LegErrors::alpha_rad}, {"beta", &LegErrors::beta_rad},
+      {"gamma", &LegErrors::gamma_rad}, {"beta1", &LegErrors::beta1_rad},
+      {"eta", &LegErrors::eta_rad},     {"zeta", &LegErrors::zeta_rad}};
+  for (Leg leg : {Leg::kB, Leg::kC}) {
+    for (const auto& [name, field] : fields)
+      all.push_back({std::string(LegName(leg)) + "." + name, -1, leg, field});
+  }
+  all.push_back({"A.gamma", -1, Leg::kA, &LegErrors::gamma_rad});
+  all.push_back({"A.zeta", -1, Leg::kA, &LegErrors::zeta_rad});
+  return all;
+}
+
+// The rotation vector e with R_a = Exp(e) R_b (base frame).
+Eigen::Vector3d RotationFromTo(const Eigen::Matrix3d& R_b, const Eigen::Matrix3d& R_a) {
+  const Eigen::AngleAxisd e(R_a * R_b.transpose());
+  return e.angle() * e.axis();
+}
+
+// The weighted residuals of every pose for a parameter vector, each pose's orientation
+// fitted on the way (variable projection).
+class ReducedProblem {
+ public:
+  ReducedProblem(const MasterGeometry& nominal, const BenchData& data,
+                 const IdentificationOptions& options, std::vector<ParameterRef> parameters)
+      : nominal_(nominal), data_(data), options_(options), parameters_(std::move(parameters)) {
+    for (std::size_t j = 0; j < kMasterJointCount; ++j) {
+      const double s = options.reading_std_rad[j];
+      if (std::isfinite(s) && s > 0.0) used_.push_back(j);
+    }
+    poses_.assign(data.readings.size(), Eigen::Matrix3d::Identity());
+    seeded_.assign(data.readings.size(), false);
+  }
+
+  int residual_count() const {
+    const int per_pose = static_cast<int>(used_.size()) + (data_.jig_poses.empty() ? 0 : 3);
+    return per_pose * static_cast<int>(data_.readings.size());
+  }
+  int parameter_count() const { return static_cast<int>(parameters_.size()); }
+  const std::vector<ParameterRef>& parameters() const { return parameters_; }
+  const std::vector<Eigen::Matrix3d>& poses() const { return poses_; }
+  const std::vector<std::size_t>& used() const { return used_; }
+
+  // The device and offsets of x.
+  void Apply(const Eigen::VectorXd& x, AsBuiltErrors& errors, MasterJointArray& offsets) const {
+    errors = AsBuiltErrors{};
+    offsets.fill(0.0);
+    for (int k = 0; k < parameter_count(); ++k) {
+      const ParameterRef& p = parameters_[static_cast<std::size_t>(k)];
+      if (p.offset_joint >= 0) {
+        offsets[static_cast<std::size_t>(p.offset_joint)] = x(k);
+      } else {
+        errors[p.leg].*(p.field) = x(k);
+      }
+    }
+  }
+
+  // The residuals (in sigmas) at x; false when the device cannot be built or a pose not fitted.
+  bool Residuals(const Eigen::VectorXd& x, Eigen::VectorXd& f) {
+    f.resize(residual_count());
+    AsBuiltErrors errors;
+    MasterJointArray offsets;
+    Apply(x, errors, offsets);
+    std::optional<AsBuiltDevice> device;
+    try {
+      device.emplace(nominal_, errors);
+    } catch (const GeometryError&) {
+      return false;
+    }
+    int row = 0;
+    for (std::size_t i = 0; i < data_.readings.size(); ++i) {
+      if (!FitPose(*device, offsets, i)) return false;
+      FusedMeasurement at;
+      if (!FusedMeasurementAtPerLeg(device->leg(Leg::kA), device->leg(Leg::kB),
+                                    device->leg(Leg::kC), poses_[i], weight_mask(), at))
+        return false;
+      const MasterJointArray q = ToArray(data_.readings[i]);
+      for (std::size_t j : used_)
+        f(row++) = WrapAngle(q[j] - offsets[j] - at.h[j]) / options_.reading_std_rad[j];
+      if (!data_.jig_poses.empty()) {
+        const Eigen::Vector3d e = RotationFromTo(poses_[i], data_.jig_poses[i]);
+        for (int a = 0; a < 3; ++a) f(row++) = e(a) / data_.jig_std_rad;
+      }
+    }
+    return true;
+  }
+
+ private:
+  MasterJointArray weight_mask() const {
+    MasterJointArray mask{};
+    for (std::size_t j : used_) mask[j] = 1.0;
+    return mask;
+  }
+
+  // Gauss-Newton on pose i's orientation for this device and these offsets.
+  bool FitPose(const AsBuiltDevice& device, const MasterJointArray& offsets, std::size_t i) {
+    const MasterJointArray q = ToArray(data_.readings[i]);
+    Eigen::Matrix3d& R = poses_[i];
+    if (!seeded_[i]) {
+      if (!data_.jig_poses.empty()) {
+        R = data_.jig_poses[i];
+      } else {
+        const std::size_t b = Index(J::k1B);
+        const FkmResult serial =
+            SerialFkm(device.leg(Leg::kB),
+                      {q[b] - offsets[b], q[b + 1] - offsets[b + 1], q[b + 2] - offsets[b + 2]});
+        if (!HasValue(serial.status)) return false;
+        R = serial.R_0E;
+      }
+      seeded_[i] = true;
+    }
+    const MasterJointArray mask = weight_mask();
+    for (int it = 0; it < 12; ++it) {
+      FusedMeasurement at;
+      if (!FusedMeasurementAtPerLeg(device.leg(Leg::kA), device.leg(Leg::kB),
+                                    device.leg(Leg::kC), R, mask, at))
+        return false;
+      Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d b = Eigen::Vector3d::Zero();
+      for (std::size_t j : used_) {
+        const double w = 1.0 / (options_.reading_std_rad[j] * options_.reading_std_rad[j]);
+        const Eigen::Vector3d h = at.H.row(static_cast<Eigen::Index>(j)).transpose();
+        N += w * h * h.transpose();
+        b += w * WrapAngle(q[j] - offsets[j] - at.h[j]) * h;
+      }
+      if (!data_.jig_poses.empty()) {  // the prior: R near the jig's pose
+        const double w = 1.0 / (data_.jig_std_rad * data_.jig_std_rad);
+        N += w * Eigen::Matrix3d::Identity();
+        b += w * RotationFromTo(R, data_.jig_poses[i]);
+      }
+      const Eigen::Vector3d delta = N.inverse() * b;
+      if (!delta.allFinite()) return false;
+      const double angle = delta.norm();
+      if (angle > 0.0) R = Eigen::AngleAxisd(angle, delta / angle).toRotationMatrix() * R;
+      if (angle < 1e-15) break;
+    }
+    // Keep R a rotation (products drift).
+    R = Eigen::Quaterniond(R).normalized().toRotationMatrix();
+    return true;
+  }
+
+  const MasterGeometry& nominal_;
+  const BenchData& data_;
+  const IdentificationOptions& options_;
+  std::vector<ParameterRef> parameters_;
+  std::vector<std::size_t> used_;
+  std::vector<Eigen::Matrix3d> poses_;
+  std::vector<bool> seeded_;
+};
+
+// The reduced Jacobian by central differences (step 1e-7 rad).
+bool Jacobian(ReducedProblem& problem, const Eigen::VectorXd& x, Eigen::MatrixXd& jacobian) {
+  constexpr double kStep = 1e-7;
+  jacobian.resize(problem.residual_count(), problem.parameter_count());
+  Eigen::VectorXd plus, minus;
+  for (int k = 0; k < problem.parameter_count(); ++k) {
+    Eigen::VectorXd xp = x, xm = x;
+    xp(k) += kStep;
+    xm(k) -= kStep;
+    if (!problem.Residuals(xp, plus) || !problem.Residuals(xm, minus)) return false;
+    jacobian.col(k) = (plus - minus) / (2.0 * kStep);
+  }
+  return true;
+}
+
+// Eigen's Levenberg-Marquardt on the reduced problem.
+struct LmFunctor {
+  using Scalar = double;
+  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
+  using InputType = Eigen::VectorXd;
+  using ValueType = Eigen::VectorXd;
+  using JacobianType = Eigen::MatrixXd;
+  ReducedProblem* problem;
+  int* evaluations;
+  int inputs() const { return problem->parameter_count(); }
+  int values() const { return problem->residual_count(); }
+  int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
+    ++*evaluations;
+    if (!problem->Residuals(x, f)) f.setConstant(1e6);  // no device there: far from a fit
+    return 0;
+  }
+  int df(const Eigen::VectorXd& x, Eigen::MatrixXd& jacobian) const {
+    *evaluations += 2 * problem->parameter_count();
+    return Jacobian(*problem, x, jacobian) ? 0 : -1;
+  }
+};
+
+}  // namespace
+
+std::vector<std::string> IdentifiableParameterNames() {
+  std::vector<std::string> names;
+  for (const ParameterRef& p : AllParameters()) names.push_back(p.name);
+  return names;
+}
+
+std::optional<MasterJointAngles> DeviceReadings(const AsBuiltDevice& device,
+                                                const MasterJointArray& offsets_rad,
+                                                const Eigen::Matrix3d& R_0E) {
+  const IkmResult ik = device.InverseKinematics(R_0E);
+  if (!HasValue(ik.status)) return std::nullopt;
+  MasterJointArray q = ToArray(ik.q);
+  for (std::size_t j = 0; j < kMasterJointCount; ++j) q[j] = WrapAngle(q[j] + offsets_rad[j]);
+  return FromArray(q);
+}
+
+IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& data,
+                              const IdentificationOptions& options) {
+  IdentificationResult result;
+  const auto fail = [&](SolveStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    return result;
+  };
+  // The parameters asked, checked.
+  const std::vector<ParameterRef> all = AllParameters();
+  std::vector<ParameterRef> asked;
+  for (const std::string& name : options.parameters) {
+    const auto it = std::find_if(all.begin(), all.end(),
+                                 [&](const ParameterRef& p) { return p.name == name; });
+    if (it == all.end()) return fail(SolveStatus::kInvalidInput, "unknown parameter '" + name + "'");
+    if (std::any_of(asked.begin(), asked.end(), [&](const ParameterRef& p) { return p.name == name; }))
+      return fail(SolveStatus::kInvalidInput, "parameter '" + name + "' is asked twice");
+    asked.push_back(*it);
+  }
+  if (asked.empty()) return fail(SolveStatus::kInvalidInput, "no parameter to identify");
+  // The data, checked.
+  std::vector<std::size_t> used;
+  for (std::size_t j = 0; j < kMasterJointCount; ++j) {
+    const double s = options.reading_std_rad[j];
+    if (std::isfinite(s) && s > 0.0) used.push_back(j);
+  }
+  const std::size_t b = Index(J::k1B);
+  if (options.reading_std_rad[b] <= 0.0 || options.reading_std_rad[b + 1] <= 0.0 ||
+      options.reading_std_rad[b + 2] <= 0.0)
+    return fail(SolveStatus::kInvalidInput, "leg B's three joints must be sensed (they seed each pose)");
+  if (!data.jig_poses.empty()) {
+    if (data.jig_poses.size() != data.readings.size())
+      return fail(SolveStatus::kInvalidInput, "one jig pose per pose of readings is needed");
+    if (!(data.jig_std_rad > 0.0) || !std::isfinite(data.jig_std_rad))
+      return fail(SolveStatus::kInvalidInput, "the jig's accuracy must be a positive angle");
+  }
+  for (std::size_t i = 0; i < data.readings.size(); ++i) {
+    const MasterJointArray q = ToArray(data.readings[i]);
+    for (std::size_t j : used) {
+      if (!IsJointReading(q[j])) {
+        return fail(SolveStatus::kInvalidInput,
+                    "pose " + std::to_string(i + 1) + ": " + kMasterJointColumns[j] +
+                        " is not a finite reading");
+      }
+    }
+  }
+  result.poses = static_cast<int>(data.readings.size());
+  ReducedProblem full(nominal, data, options, asked);
+  result.residuals = full.residual_count();
+  const int unknowns = 3 * result.poses + static_cast<int>(asked.size());
+  if (result.residuals < unknowns) {
+    return fail(SolveStatus::kInvalidInput,
+                std::to_string(result.poses) + " poses give " + std::to_string(result.residuals) +
+                    " readings for " + std::to_string(unknowns) +
+                    " unknowns (3 per pose and the parameters): more poses are needed");
+  }
+
+  // Observability at the nominal device: each parameter's Jacobian column against the span
+  // of the observable ones before it (Gram-Schmidt, twice for stability).
+  Eigen::MatrixXd jacobian;
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(asked.size()));
+  Eigen::VectorXd f0;
+  if (!full.Residuals(x0, f0)) {
+    return fail(SolveStatus::kInvalidInput,
+                "a pose of the data cannot be fitted by the nominal device (a reading far off, "
+                "or a jig pose out of reach)");
+  }
+  if (!Jacobian(full, x0, jacobian))
+    return fail(SolveStatus::kInvalidInput, "the Jacobian cannot be computed at the nominal device");
+  std::vector<Eigen::VectorXd> basis;
+  std::vector<ParameterRef> observable;
+  std::vector<bool> is_observable;
+  const double largest_column = jacobian.colwise().norm().maxCoeff();
+  for (int k = 0; k < jacobian.cols(); ++k) {
+    Eigen::VectorXd column = jacobian.col(k);
+    const double norm = column.norm();
+    // A column at the level of the finite differences' noise moves no residual at all.
+    bool keep = norm > options.observability_tolerance * largest_column;
+    if (keep) {
+      column /= norm;
+      for (int pass = 0; pass < 2; ++pass) {
+        for (const Eigen::VectorXd& e : basis) column -= e.dot(column) * e;
+      }
+      keep = column.norm() > options.observability_tolerance;
+
+    }
+    is_observable.push_back(keep);
+    if (keep) {
+      basis.push_back(column.normalized());
+      observable.push_back(asked[static_cast<std::size_t>(k)]);
+    }
+  }
+
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(observable.size()));
+  Eigen::MatrixXd covariance;
+  if (!observable.empty()) {
+    ReducedProblem problem(nominal, data, options, observable);
+    LmFunctor functor{&problem, &result.evaluations};
+    Eigen::LevenbergMarquardt<LmFunctor> lm(functor);
+    lm.parameters.ftol = 1e-15;
+    lm.parameters.xtol = 1e-15;
+    lm.parameters.gtol = 0.0;
+    lm.parameters.maxfev = options.max_evaluations;
+    const Eigen::LevenbergMarquardtSpace::Status status = lm.minimize(x);
+    if (status == Eigen::LevenbergMarquardtSpace::ImproperInputParameters ||
+        status == Eigen::LevenbergMarquardtSpace::UserAsked || !x.allFinite()) {
+      return fail(SolveStatus::kNoRealRoot, "the least-squares solve failed");
+    }
+    if (status == Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation) {
+      return fail(SolveStatus::kNoRealRoot,
+                  "the least-squares solve did not converge in " +
+                      std::to_string(options.max_evaluations) + " evaluations");
+    }
+    Eigen::VectorXd f;
+    if (!problem.Residuals(x, f) || !Jacobian(problem, x, jacobian))
+      return fail(SolveStatus::kNoRealRoot, "the solution is no device");
+    covariance = (jacobian.transpose() * jacobian).inverse();
+    const double dof = static_cast<double>(result.residuals - 3 * result.poses -
+                                           static_cast<int>(observable.size()));
+    result.rms_weighted_residual = dof > 0 ? std::sqrt(f.squaredNorm() / dof) : 0.0;
+    problem.Apply(x, result.errors, result.offsets_rad);
+    result.poses_R = problem.poses();
+  }
+  int k = 0;
+  for (std::size_t i = 0; i < asked.size(); ++i) {
+    IdentifiedParameter p;
+    p.name = asked[i].name;
+    p.observable = is_observable[i];
+    if (p.observable) {
+      p.value = x(k);
+      p.std = std::sqrt(covariance(k, k));
+      ++k;
+    } else {
+      p.std = std::numeric_limits<double>::infinity();
+    }
+    result.parameters.push_back(p);
+  }
+  const Eigen::Index n = static_cast<Eigen::Index>(observable.size());
+  result.correlation.resize(n, n);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    for (Eigen::Index c = 0; c < n; ++c)
+      result.correlation(r, c) = covariance(r, c) / std::sqrt(covariance(r, r) * covariance(c, c));
+  }
+  result.status = SolveStatus::kOk;
+  return result;
+}
+
+}  // namespace spmtwin::kin

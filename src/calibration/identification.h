@@ -1,0 +1,92 @@
+// Kinematic identification of the master (beyond the paper's one-pose calibration, its
+// section 5 "future work"): the joints' zero offsets and, where the data makes them
+// observable, the legs' angle errors, from bench data, by nonlinear least squares on the
+// measurement model the fused forward model uses:
+//   q_ij = h_j(R_i; device(p)) + o_j + e_ij,   e_ij ~ N(0, sigma_j^2)
+// for pose i's reading of joint j, h_j the device's inverse kinematics (each leg through its
+// own geometry), o_j the joint's zero offset, R_i the pose's orientation. Two procedures:
+//   (a) redundancy: the poses are unknown, the mechanism's redundancy (more sensed joints
+//       than 3 rotations) is the only reference;
+//   (b) fixture: the platform blocked in K known poses R_jig,k by a jig of accuracy
+//       sigma_jig (a prior |Log(R_i R_jig^T)| / sigma_jig on each pose).
+// Solved by variable projection: for the parameters p, each pose is fitted by Gauss-Newton
+// (its own 3 unknowns), and Eigen's Levenberg-Marquardt (unsupported/Eigen/
+// NonLinearOptimization, forward-difference Jacobian through the pose fits) minimises the
+// poses' weighted residuals over p alone. The parameters' covariance is (J^T J)^-1 of that
+// reduced Jacobian at the solution (the poses marginalised). Parameters the data cannot
+// separate are found before the solve (column by column, in the order asked, a parameter
+// whose Jacobian column is within `observability_tolerance` of the span of those before it)
+// and reported as unobservable, kept at their nominal value, never invented.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "src/core/joint_angles.h"
+#include "src/core/status.h"
+#include "src/master/as_built.h"
+#include "src/master/master_geometry.h"
+
+namespace spmtwin::kin {
+
+// The parameters that can be asked for, by name:
+//   offset_t1A, offset_t1B, offset_t2B, offset_t3B, offset_t1C, offset_t2C, offset_t3C
+//     (a sensed joint's zero offset: the reading minus the joint's angle, rad);
+//   B.alpha, B.beta, B.gamma, B.beta1, B.eta, B.zeta (and C.*), A.gamma, A.zeta
+//     (a leg's angle errors, rad: LegErrors).
+std::vector<std::string> IdentifiableParameterNames();
+
+struct BenchData {
+  std::vector<MasterJointAngles> readings;  // one per pose; the sensed joints' columns read
+  // Procedure (b): each pose's jig orientation (empty for procedure a; else one per pose).
+  std::vector<Eigen::Matrix3d> jig_poses;
+  double jig_std_rad = 0.0;  // the jig's accuracy, per axis (procedure b), > 0
+};
+
+struct IdentificationOptions {
+  std::vector<std::string> parameters;  // names of IdentifiableParameterNames()
+  // The sensed joints' reading std (rad; 0: not sensed), as for FusedFkmOptions.
+  MasterJointArray reading_std_rad{};
+  // A parameter whose scaled Jacobian column keeps less than this fraction of its norm
+  // outside the span of the parameters before it is unobservable.
+  double observability_tolerance = 1e-6;
+  int max_evaluations = 4000;
+};
+
+struct IdentifiedParameter {
+  std::string name;
+  bool observable = false;
+  double value = 0.0;  // rad (0, the nominal, when unobservable)
+  double std = 0.0;    // rad (infinite when unobservable)
+};
+
+struct IdentificationResult {
+  SolveStatus status = SolveStatus::kInvalidInput;  // kOk, or why it failed (message)
+  std::string message;
+  std::vector<IdentifiedParameter> parameters;  // in the order asked
+  // Correlations of the observable parameters, in their order in `parameters`.
+  Eigen::MatrixXd correlation;
+  AsBuiltErrors errors;           // the identified leg errors (0 where not asked)
+  MasterJointArray offsets_rad{};  // the identified zero offsets (0 where not asked)
+  double rms_weighted_residual = 0.0;  // sqrt(chi^2 / (residuals - unknowns)): ~1 if the model fits
+  int poses = 0, residuals = 0, evaluations = 0;
+  std::vector<Eigen::Matrix3d> poses_R;  // the fitted orientations
+};
+
+// Identifies `options.parameters` from `data`, around the `nominal` device. Never throws for
+// bad data: status kInvalidInput with a message naming the pose and joint (a NaN reading,
+// fewer poses than the problem needs, an unknown parameter, a jig pose the device cannot
+// reach); kNoRealRoot when the solve did not converge.
+IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& data,
+                              const IdentificationOptions& options);
+
+// The readings a device gives at R_0E: its inverse kinematics (each leg through its own
+// geometry) plus the zero offsets. For simulated bench procedures and tests.
+std::optional<MasterJointAngles> DeviceReadings(const AsBuiltDevice& device,
+                                                const MasterJointArray& offsets_rad,
+                                                const Eigen::Matrix3d& R_0E);
+
+}  // namespace spmtwin::kin

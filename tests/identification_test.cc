@@ -1,0 +1,170 @@
+// Kinematic identification: known zero offsets (and leg errors) recovered from noise-free
+// simulated bench data of both procedures; with noise, the recovered offsets within 3
+// reported sigmas in >= 95 % of 100 seeded trials; a parameter unobservable on purpose
+// flagged, not invented; bad data refused with a message.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "src/calibration/identification.h"
+#include "src/fkm/fused_fkm.h"
+#include "src/master/workspace.h"
+#include "src/math/rotation.h"
+#include "tests/test_support.h"
+
+namespace spmtwin::kin {
+namespace {
+
+using J = MasterJoint;
+const MasterGeometry& Nominal() { return MasterGeometry::Default(); }
+
+const std::vector<std::string> kOffsets = {"offset_t1A", "offset_t1B", "offset_t2B", "offset_t3B",
+                                           "offset_t1C"};
+
+// The five sensors of the default fused model.
+MasterJointArray FiveSensors() { return FusedFkmOptions::DefaultFusedReadingStd(); }
+
+// A device's readings at `count` workspace poses, with Gaussian noise of `noise` x each
+// sensor's std (0: exact); the poses too (for a jig).
+BenchData Simulate(const AsBuiltDevice& device, const MasterJointArray& offsets, int count,
+                   std::uint32_t seed, double noise, std::vector<Eigen::Matrix3d>* poses = nullptr) {
+  BenchData data;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const MasterJointArray std_rad = FiveSensors();
+  for (const Eigen::Matrix3d& R : SampleWorkspace(count, seed)) {
+    const std::optional<MasterJointAngles> q = DeviceReadings(device, offsets, R);
+    EXPECT_TRUE(q.has_value());
+    MasterJointArray a = ToArray(*q);
+    for (std::size_t j = 0; j < kMasterJointCount; ++j) a[j] += noise * std_rad[j] * normal(rng);
+    data.readings.push_back(FromArray(a));
+    if (poses != nullptr) poses->push_back(R);
+  }
+  return data;
+}
+
+MasterJointArray SomeOffsets() {
+  MasterJointArray offsets{};
+  offsets[Index(J::k1A)] = 0.004;
+  offsets[Index(J::k1B)] = -0.003;
+  offsets[Index(J::k2B)] = 0.006;
+  offsets[Index(J::k3B)] = -0.005;
+  offsets[Index(J::k1C)] = 0.002;
+  return offsets;
+}
+
+TEST(Identification, RecoversKnownOffsetsFromNoiseFreeRedundancyData) {
+  const AsBuiltDevice device = AsBuiltDevice::Nominal(Nominal());
+  const MasterJointArray offsets = SomeOffsets();
+  const BenchData data = Simulate(device, offsets, 40, 1, 0.0);
+  const IdentificationResult r =
+      Identify(Nominal(), data, {.parameters = kOffsets, .reading_std_rad = FiveSensors()});
+  ASSERT_EQ(r.status, SolveStatus::kOk) << r.message;
+  double worst = 0.0;
+  for (const IdentifiedParameter& p : r.parameters) {
+    EXPECT_TRUE(p.observable) << p.name;
+    const J joint = static_cast<J>(std::find(kMasterJointColumns.begin(), kMasterJointColumns.end(),
+                                             p.name.substr(7)) -
+                                   kMasterJointColumns.begin());
+    worst = std::max(worst, std::abs(p.value - offsets[Index(joint)]));
+  }
+  EXPECT_LE(worst, 1e-9);
+  RecordProperty("worst_offset_error_rad", testing::Scientific(worst));
+}
+
+TEST(Identification, RecoversOffsetsAndLegErrorsFromANoiseFreeJig) {
+  AsBuiltErrors errors;
+  errors.B.alpha_rad = 0.002;
+  errors.C.beta_rad = -0.0015;
+  const AsBuiltDevice device(Nominal(), errors);
+  const MasterJointArray offsets = SomeOffsets();
+  std::vector<Eigen::Matrix3d> poses;
+  BenchData data = Simulate(device, offsets, 12, 2, 0.0, &poses);
+  data.jig_poses = poses;
+  data.jig_std_rad = 1e-5;
+  std::vector<std::string> asked = kOffsets;
+  asked.insert(asked.end(), {"B.alpha", "C.beta"});
+  const IdentificationResult r =
+      Identify(Nominal(), data, {.parameters = asked, .reading_std_rad = FiveSensors()});
+  ASSERT_EQ(r.status, SolveStatus::kOk) << r.message;
+  for (const IdentifiedParameter& p : r.parameters) EXPECT_TRUE(p.observable) << p.name;
+  EXPECT_NEAR(r.errors.B.alpha_rad, 0.002, 1e-9);
+  EXPECT_NEAR(r.errors.C.beta_rad, -0.0015, 1e-9);
+  for (J joint : {J::k1A, J::k1B, J::k2B, J::k3B, J::k1C})
+    EXPECT_NEAR(r.offsets_rad[Index(joint)], offsets[Index(joint)], 1e-9) << Index(joint);
+}
+
+TEST(Identification, WithNoiseTheOffsetsLieWithinThreeReportedSigmas) {
+  const AsBuiltDevice device = AsBuiltDevice::Nominal(Nominal());
+  const MasterJointArray offsets = SomeOffsets();
+  int inside = 0, inside_one = 0, total = 0;
+  double rms_sum = 0.0;
+  for (std::uint32_t seed = 1; seed <= 100; ++seed) {
+    const BenchData data = Simulate(device, offsets, 30, 1000 + seed, 1.0);
+    const IdentificationResult r =
+        Identify(Nominal(), data, {.parameters = kOffsets, .reading_std_rad = FiveSensors()});
+    ASSERT_EQ(r.status, SolveStatus::kOk) << r.message;
+    rms_sum += r.rms_weighted_residual;
+    for (const IdentifiedParameter& p : r.parameters) {
+      const J joint = static_cast<J>(std::find(kMasterJointColumns.begin(),
+                                               kMasterJointColumns.end(), p.name.substr(7)) -
+                                     kMasterJointColumns.begin());
+      inside += std::abs(p.value - offsets[Index(joint)]) <= 3.0 * p.std;
+      inside_one += std::abs(p.value - offsets[Index(joint)]) <= p.std;
+      ++total;
+    }
+  }
+  const double fraction = static_cast<double>(inside) / total;
+  EXPECT_GE(fraction, 0.95);
+  // Not by sigmas too wide: about 68 % within one (500 values: 0.68 +- 0.06 at 3 sigmas).
+  const double fraction_one = static_cast<double>(inside_one) / total;
+  EXPECT_GT(fraction_one, 0.62);
+  EXPECT_LT(fraction_one, 0.74);
+  RecordProperty("fraction_within_1_sigma", testing::Scientific(fraction_one));
+  EXPECT_NEAR(rms_sum / 100.0, 1.0, 0.1);  // the model fits the noise it was given
+  RecordProperty("fraction_within_3_sigma", testing::Scientific(fraction));
+}
+
+TEST(Identification, AParameterTheDataCannotSeparateIsFlaggedNotInvented) {
+  // Without a reference, turning the whole device about the base's Z changes B.eta, C.eta and
+  // theta1A's zero together, and the fitted poses absorb it: the last of the three asked
+  // cannot be told from the others.
+  const AsBuiltDevice device = AsBuiltDevice::Nominal(Nominal());
+  const BenchData data = Simulate(device, SomeOffsets(), 40, 3, 0.0);
+  const IdentificationResult r = Identify(
+      Nominal(), data,
+      {.parameters = {"offset_t1A", "B.eta", "C.eta", "offset_t2C"}, .reading_std_rad = FiveSensors()});
+  ASSERT_EQ(r.status, SolveStatus::kOk) << r.message;
+  ASSERT_EQ(r.parameters.size(), 4u);
+  EXPECT_TRUE(r.parameters[0].observable);
+  EXPECT_TRUE(r.parameters[1].observable);
+  EXPECT_FALSE(r.parameters[2].observable);  // C.eta: the rotation about Z
+  EXPECT_FALSE(r.parameters[3].observable);  // t2C is not sensed
+  EXPECT_TRUE(std::isinf(r.parameters[2].std));
+  EXPECT_EQ(r.parameters[2].value, 0.0);
+}
+
+TEST(Identification, BadDataIsRefusedWithAMessage) {
+  const AsBuiltDevice device = AsBuiltDevice::Nominal(Nominal());
+  BenchData data = Simulate(device, SomeOffsets(), 2, 4, 0.0);  // 10 readings, 11 unknowns
+  const IdentificationOptions options{.parameters = kOffsets, .reading_std_rad = FiveSensors()};
+  IdentificationResult r = Identify(Nominal(), data, options);
+  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("more poses are needed"), std::string::npos) << r.message;
+  data = Simulate(device, SomeOffsets(), 20, 4, 0.0);
+  data.readings[6].leg_B.theta2 = NAN;
+  r = Identify(Nominal(), data, options);
+  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("pose 7: t2B is not a finite reading"), std::string::npos) << r.message;
+  data = Simulate(device, SomeOffsets(), 20, 4, 0.0);
+  r = Identify(Nominal(), data, {.parameters = {"offset_t9Z"}, .reading_std_rad = FiveSensors()});
+  EXPECT_NE(r.message.find("unknown parameter 'offset_t9Z'"), std::string::npos) << r.message;
+  data.jig_poses.assign(3, Eigen::Matrix3d::Identity());
+  data.jig_std_rad = 1e-4;
+  r = Identify(Nominal(), data, options);
+  EXPECT_NE(r.message.find("one jig pose per pose"), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace spmtwin::kin
