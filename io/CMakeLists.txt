@@ -18,6 +18,7 @@ add_library(spmtwin_io
   sweep_csv.cc
   build_info.cc
   video_encoder.cc
+  identified_file.cc
   ${CMAKE_CURRENT_BINARY_DIR}/build_info_generated.cc
 )
 add_library(spmtwin::io ALIAS spmtwin_io)

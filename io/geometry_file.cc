@@ -27,7 +27,7 @@ kin::MasterGeometry LoadMasterGeometry(const std::string& path) {
   p.leg_A_chain.link2_length_m = leg_A.Number("link2_length_m");
   p.leg_A_chain.link3_length_m = leg_A.Number("link3_length_m");
   leg_A.Finish();
-  file.Finish({"name", "description"});
+  file.Finish({"name", "description", "identified"});  // identified: io/identified_file.h
   try {
     return kin::MasterGeometry(p);
   } catch (const kin::GeometryError& error) {

@@ -233,6 +233,46 @@ kin::MasterSensorSpec LoadSensors(YamlMap& map) {
   return spec;
 }
 
+// calibration.identification.
+kin::BenchProcedure LoadIdentification(YamlMap& map) {
+  kin::BenchProcedure spec;
+  const std::string procedure = map.String("procedure", "redundancy");
+  if (procedure != "redundancy" && procedure != "fixture" && procedure != "none") {
+    map.Fail("procedure", "expected redundancy (the poses unknown), fixture (a jig's poses) or "
+                          "none (the one-pose calibration alone)");
+  }
+  spec.enabled = procedure != "none";
+  spec.fixture = procedure == "fixture";
+  const int poses = map.Integer("poses", 100);
+  const int jig_poses = map.Integer("jig_poses", 8);
+  if (poses < 2 || poses > 100000) map.Fail("poses", "must be in [2, 100000]");
+  if (jig_poses < 2 || jig_poses > 10000) map.Fail("jig_poses", "must be in [2, 10000]");
+  spec.poses = spec.fixture ? jig_poses : poses;
+  spec.samples_per_pose = map.Integer("samples_per_pose", spec.samples_per_pose);
+  if (spec.samples_per_pose < 1 || spec.samples_per_pose > 10000)
+    map.Fail("samples_per_pose", "must be in [1, 10000]");
+  if (map.HasAngle("jig_std")) {
+    spec.jig_std_rad = map.Angle("jig_std");
+    if (!(spec.jig_std_rad > 0.0) || spec.jig_std_rad > kin::kDegToRad)
+      map.Fail(map.Has("jig_std_rad") ? "jig_std_rad" : "jig_std_deg", "must be in (0, 1] deg");
+  } else if (spec.fixture) {
+    map.Fail("", "a fixture procedure needs the jig's accuracy, jig_std_deg");
+  }
+  if (map.Has("parameters")) {
+    const YAML::Node list = map.Raw("parameters");
+    const std::vector<std::string> known = kin::IdentifiableParameterNames();
+    if (!list.IsSequence() || list.size() == 0)
+      map.Fail("parameters", "expected a list, e.g. [offset_t1A, offset_t2B, B.alpha]");
+    for (const YAML::Node& item : list) {
+      if (!item.IsScalar() || std::find(known.begin(), known.end(), item.Scalar()) == known.end())
+        map.Fail("parameters", "unknown parameter '" + (item.IsScalar() ? item.Scalar() : std::string("?")) + "'");
+      spec.parameters.push_back(item.Scalar());
+    }
+  }
+  map.Finish({"jig_std_deg", "jig_std_rad"});
+  return spec;
+}
+
 kin::BenchCalibration LoadCalibration(YamlMap& map) {
   kin::BenchCalibration spec;
   spec.enabled = true;
@@ -261,7 +301,7 @@ kin::BenchCalibration LoadCalibration(YamlMap& map) {
   }
   spec.samples = map.Integer("samples", spec.samples);
   if (spec.samples < 1 || spec.samples > 100000) map.Fail("samples", "must be in [1, 100000]");
-  map.Finish({"fixture_error_std_deg", "fixture_error_std_rad"});
+  map.Finish({"fixture_error_std_deg", "fixture_error_std_rad", "identification"});
   return spec;
 }
 
@@ -536,6 +576,11 @@ Scenario LoadScenarioYaml(const YAML::Node& document, const std::string& path) {
     if (!s.sensors_enabled) file.Fail("calibration", "calibrates sensors: add a `sensors` section");
     YamlMap calibration = file.Map("calibration");
     s.calibration = LoadCalibration(calibration);
+    if (calibration.Has("identification")) {
+      YamlMap identification = calibration.Map("identification");
+      s.identification = LoadIdentification(identification);
+      s.identification.zero_self_rotation = s.device.pinned;  // a pinned Z5A keeps phi = 0
+    }
   }
   if (s.sensors_enabled && !s.calibration.enabled) {
     for (const kin::JointSensorSpec& joint : s.sensors.joints) {

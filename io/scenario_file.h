@@ -11,6 +11,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "src/calibration/bench_procedure.h"
 #include "src/master/as_built.h"
 #include "src/master/master_geometry.h"
 #include "src/master/workspace.h"
@@ -109,6 +110,9 @@ struct Scenario {
   bool sensors_enabled = false;  // false: exact sensors (the model angles)
   kin::MasterSensorSpec sensors;
   kin::BenchCalibration calibration;
+  // calibration.identification: a bench procedure after the zeroing, its identified offsets
+  // taken off every reading (src/calibration/bench_procedure.h).
+  kin::BenchProcedure identification;
   // Without a `controllers` section: one fkm_monitor with its defaults.
   std::vector<ControllerSpec> controllers;
   // false: no wall-clock columns in log.csv, so that two runs with the same seed write the

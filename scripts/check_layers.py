@@ -13,7 +13,7 @@ import re
 import sys
 import tempfile
 
-SRC = ["src/core", "src/math", "src/master", "src/fkm", "src/slave", "src/teleop", "src/sensors", "src/trajectory"]
+SRC = ["src/core", "src/math", "src/master", "src/fkm", "src/slave", "src/teleop", "src/sensors", "src/trajectory", "src/calibration"]
 
 # folder -> (project folders it may include, external libraries it may use)
 LAYERS = {
@@ -25,6 +25,8 @@ LAYERS = {
     "src/teleop": (["src/core", "src/math", "src/slave", "src/teleop"], ["std", "eigen"]),
     "src/sensors": (["src/core", "src/math", "src/master", "src/sensors"], ["std", "eigen"]),
     "src/trajectory": (["src/core", "src/math", "src/master", "src/trajectory"], ["std", "eigen"]),
+    "src/calibration": (["src/core", "src/math", "src/master", "src/fkm", "src/sensors", "src/calibration"],
+                        ["std", "eigen"]),
     "io": (SRC + ["io"], ["std", "eigen", "yaml", "fmt", "posix"]),
     "render": (["render"], ["std", "mujoco", "osmesa", "png", "fmt"]),
     "sim/mjcf": (SRC + ["sim/mjcf"], ["std", "eigen", "fmt"]),
@@ -44,7 +46,7 @@ LAYERS = {
 }
 
 EXTERNAL = {
-    "eigen": re.compile(r"^Eigen/"),
+    "eigen": re.compile(r"^(unsupported/)?Eigen/"),  # Eigen and its unsupported modules (Polynomials, NonLinearOptimization)
     "mujoco": re.compile(r"^mujoco/"),
     "yaml": re.compile(r"^yaml-cpp/"),
     "fmt": re.compile(r"^fmt/"),

@@ -70,7 +70,7 @@ hand:
 controllers:
   - builtin: fkm_monitor
     params:
-      methods: [classic, improved, serial]
+      methods: [classic, improved, serial, fused]
       phi_reference: zero        # the paper's measure: phi should be 0, any phi is error
       phi_min_theta_deg: 5       # phi is undefined at theta = 0 (README, "phi near theta = 0")
 sensors:
@@ -84,6 +84,20 @@ calibration:
   reference: {{psi_deg: 0, theta_deg: 0, phi_deg: 0}}  # the platform blocked at home
   fixture_error_std_deg: {fixture_error_std_deg}  # fit
   samples: 200
+  # After the zeroing, a bench procedure can identify each sensed joint's zero offset, taken
+  # off every reading afterwards (README, "Calibration by identification";
+  # sweeps/calibration_table2.yaml runs the three side by side):
+  identification:
+    procedure: none              # none: the paper's one-pose calibration alone | redundancy | fixture
+    poses: 300                   # redundancy: poses the hand visits (phi = 0: the pin)
+    jig_poses: 40                # fixture: the jig's known poses
+    jig_std_deg: 0.005           # fixture: the jig's accuracy per axis
+    samples_per_pose: 10         # readings averaged at each pose
+    # each sensed joint's zero offset and its encoder's once-per-revolution harmonic
+    parameters: [offset_t1A, offset_t1B, offset_t2B, offset_t3B, offset_t1C,
+                 harmonic_t1A.cos, harmonic_t1A.sin, harmonic_t1B.cos, harmonic_t1B.sin,
+                 harmonic_t2B.cos, harmonic_t2B.sin, harmonic_t3B.cos, harmonic_t3B.sin,
+                 harmonic_t1C.cos, harmonic_t1C.sin]
 output: out/paper_table2
 """
 

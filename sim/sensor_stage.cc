@@ -1,5 +1,7 @@
 #include "sim/sensor_stage.h"
 
+#include <cmath>
+
 #include <string>
 
 namespace spmtwin::sim {
@@ -7,11 +9,33 @@ namespace spmtwin::sim {
 void MasterSensorStage::Update(const ControlTick& tick, ActuatorCommands& /*commands*/) {
   const kin::MasterJointAngles truth = binding_.JointSensors(tick.data);
   readings_ = model_ ? model_->Read(truth) : truth;
+  if (identification_) {
+    kin::MasterJointArray q = kin::ToArray(readings_);
+    for (std::size_t j = 0; j < q.size(); ++j) q[j] = identification_->correction.AngleOf(j, q[j]);
+    readings_ = kin::FromArray(q);
+  }
 }
 
 void MasterSensorStage::Summarize(SummaryWriter& summary) const {
   summary.Text("sensors", model_ ? "modelled" : "exact");
   summary.Number("calibration_fixture_error_rad", fixture_error_rad_);
+  if (identification_) {
+    const kin::IdentificationResult& r = *identification_;
+    summary.BeginObject("calibration_identification");
+    summary.Text("procedure", procedure_);
+    summary.Integer("poses", r.poses);
+    summary.Number("rms_weighted_residual", r.rms_weighted_residual);
+    summary.BeginObject("parameters");
+    for (const kin::IdentifiedParameter& p : r.parameters) {
+      summary.BeginObject(p.name);
+      summary.Integer("observable", p.observable ? 1 : 0);
+      summary.Number("value_rad", p.value);
+      summary.Number("std_rad", p.observable ? p.std : NAN);
+      summary.EndObject();
+    }
+    summary.EndObject();
+    summary.EndObject();
+  }
 }
 
 void MasterSensorStage::Record(const ControlTick& tick, LogRow& row) {

@@ -4,9 +4,12 @@
 #pragma once
 
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "sim/controller.h"
 #include "sim/master_binding.h"
+#include "src/calibration/identification.h"
 #include "src/sensors/sensor_model.h"
 
 namespace spmtwin::sim {
@@ -28,12 +31,20 @@ class MasterSensorStage : public Controller {
 
   // The readings of the last tick (model angles, rad).
   const kin::MasterJointAngles& readings() const { return readings_; }
+  // An identification's result: its offsets come off every reading from now on, and its
+  // parameters go to the summary (calibration_identification).
+  void SetIdentification(const kin::IdentificationResult& result, const std::string& procedure) {
+    identification_ = result;
+    procedure_ = procedure;
+  }
 
  private:
   const MasterBinding& binding_;
   std::unique_ptr<kin::MasterSensorModel> model_;
   double fixture_error_rad_;
   kin::MasterJointAngles readings_;
+  std::optional<kin::IdentificationResult> identification_;
+  std::string procedure_;
 };
 
 }  // namespace spmtwin::sim

@@ -18,6 +18,7 @@ add_library(spmtwin_kin
   fkm/fused_fkm.cc
   fkm/fkm_solver.cc
   calibration/identification.cc
+  calibration/bench_procedure.cc
   slave/slave_kinematics.cc
   teleop/teleop_mapping.cc
   teleop/passivity.cc

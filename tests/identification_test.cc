@@ -95,6 +95,33 @@ TEST(Identification, RecoversOffsetsAndLegErrorsFromANoiseFreeJig) {
     EXPECT_NEAR(r.offsets_rad[Index(joint)], offsets[Index(joint)], 1e-9) << Index(joint);
 }
 
+TEST(Identification, RecoversAnEncodersHarmonicAndTheCorrectionInvertsIt) {
+  JointCorrection truth;
+  truth.offset_rad = SomeOffsets();
+  truth.harmonic_cos_rad[Index(J::k2B)] = 0.012;
+  truth.harmonic_sin_rad[Index(J::k2B)] = -0.018;
+  const AsBuiltDevice device = AsBuiltDevice::Nominal(Nominal());
+  BenchData data;
+  for (const Eigen::Matrix3d& R : SampleWorkspace(60, 8)) {
+    MasterJointArray q = ToArray(device.InverseKinematics(R).q);
+    for (std::size_t j = 0; j < kMasterJointCount; ++j) q[j] = truth.ReadingOf(j, q[j]);
+    data.readings.push_back(FromArray(q));
+  }
+  std::vector<std::string> asked = kOffsets;
+  asked.insert(asked.end(), {"harmonic_t2B.cos", "harmonic_t2B.sin"});
+  const IdentificationResult r =
+      Identify(Nominal(), data, {.parameters = asked, .reading_std_rad = FiveSensors()});
+  ASSERT_EQ(r.status, SolveStatus::kOk) << r.message;
+  EXPECT_NEAR(r.correction.harmonic_cos_rad[Index(J::k2B)], 0.012, 1e-9);
+  EXPECT_NEAR(r.correction.harmonic_sin_rad[Index(J::k2B)], -0.018, 1e-9);
+  for (J joint : {J::k1A, J::k1B, J::k2B, J::k3B, J::k1C})
+    EXPECT_NEAR(r.offsets_rad[Index(joint)], truth.offset_rad[Index(joint)], 1e-9);
+  for (double angle : {-3.0, -1.0, 0.0, 0.5, 2.9}) {
+    const std::size_t j = Index(J::k2B);
+    EXPECT_NEAR(r.correction.AngleOf(j, truth.ReadingOf(j, angle)), angle, 1e-9);
+  }
+}
+
 TEST(Identification, WithNoiseTheOffsetsLieWithinThreeReportedSigmas) {
   const AsBuiltDevice device = AsBuiltDevice::Nominal(Nominal());
   const MasterJointArray offsets = SomeOffsets();

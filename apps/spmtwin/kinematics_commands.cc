@@ -6,14 +6,18 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include <fmt/format.h>
 
 #include "apps/spmtwin/io_streams.h"
 #include "io/csv_table.h"
 #include "io/geometry_file.h"
+#include "io/identified_file.h"
 #include "io/input_error.h"
+#include "src/calibration/identification.h"
 #include "src/fkm/fkm_solver.h"
+#include "src/fkm/fused_fkm.h"
 #include "src/master/master_ikm.h"
 #include "src/master/master_jacobian.h"
 #include "src/math/rotation.h"
@@ -47,6 +51,10 @@ void WritePose(io::CsvWriter& csv, SolveStatus status, const Eigen::Matrix3d& R_
 
 int RunFkm(const FkmCommandOptions& options) {
   const kin::MasterGeometry geometry = io::MasterGeometryOrDefault(options.geometry);
+  // An identified geometry's zero offsets and harmonics come off the readings.
+  const io::IdentifiedCalibration identified =
+      options.geometry.empty() ? io::IdentifiedCalibration{}
+                               : io::LoadIdentifiedCalibration(options.geometry);
   const kin::FkmMethod method = kin::ParseFkmMethod(options.method).value();  // checked by CLI11
   kin::FkmSolverOptions solver_options;
   solver_options.tracking = options.track;
@@ -83,8 +91,10 @@ int RunFkm(const FkmCommandOptions& options) {
       if (io::StopRequested())
         throw Interruption(fmt::format("at line {} of {}", reader.line(), input.name()));
       kin::MasterJointArray q{};
-      for (std::size_t i = 0; i < inputs.size(); ++i)
-        q[kin::Index(inputs[i])] = reader.Number(columns[i]);
+      for (std::size_t i = 0; i < inputs.size(); ++i) {
+        const std::size_t j = kin::Index(inputs[i]);
+        q[j] = identified.correction.AngleOf(j, reader.Number(columns[i]));
+      }
       const FkmResult result = solver.Solve(kin::FromArray(q));
       if (id_column >= 0) csv.Text(reader.Text(id_column));
       WritePose(csv, result.status, result.R_0E);
@@ -100,6 +110,95 @@ int RunFkm(const FkmCommandOptions& options) {
       }
       csv.EndRow();
     }
+  });
+  return 0;
+}
+
+struct CalibrateCommandOptions {
+  std::string in, out, geometry, parameters;
+  double jig_std_deg = 0.0;
+};
+
+// `spmtwin calibrate`: bench readings (the fkm input's columns; qw,qx,qy,qz per row for a
+// jig) -> an identified-geometry YAML.
+int RunCalibrate(const CalibrateCommandOptions& options) {
+  const kin::MasterGeometry geometry = io::MasterGeometryOrDefault(options.geometry);
+  InputStream input(options.in);
+  io::CsvReader reader(input.stream(), input.name());
+  // The sensed joints: the columns present (leg A's passive joints are never used).
+  const kin::MasterJointArray realistic = kin::FusedFkmOptions::DefaultFusedReadingStd();
+  kin::IdentificationOptions id;
+  std::vector<std::pair<std::size_t, int>> columns;
+  for (kin::MasterJoint joint : {kin::MasterJoint::k1A, kin::MasterJoint::k1B, kin::MasterJoint::k2B,
+                                 kin::MasterJoint::k3B, kin::MasterJoint::k1C, kin::MasterJoint::k2C,
+                                 kin::MasterJoint::k3C}) {
+    const std::size_t j = kin::Index(joint);
+    const int column = reader.Column(kin::kMasterJointColumns[j]);
+    if (column < 0) continue;
+    columns.emplace_back(j, column);
+    id.reading_std_rad[j] = realistic[j] > 0.0 ? realistic[j] : realistic[kin::Index(kin::MasterJoint::k2B)];
+  }
+  for (const char* needed : {"t1B", "t2B", "t3B"}) reader.RequireColumn(needed);
+  const int qw = reader.Column("qw"), qx = reader.Column("qx"), qy = reader.Column("qy"),
+            qz = reader.Column("qz");
+  const bool jig = qw >= 0 && qx >= 0 && qy >= 0 && qz >= 0;
+  if (jig && !(options.jig_std_deg > 0.0)) {
+    throw io::InputError(input.name() + ": the file has jig poses (qw, qx, qy, qz): give the "
+                         "jig's accuracy with --jig-std-deg");
+  }
+  if (!jig && options.jig_std_deg > 0.0)
+    throw io::InputError(input.name() + ": --jig-std-deg needs jig poses (columns qw, qx, qy, qz)");
+  kin::BenchData data;
+  data.jig_std_rad = options.jig_std_deg * kin::kDegToRad;
+  std::vector<int> lines;
+  while (reader.Next()) {
+    kin::MasterJointArray q{};
+    for (const auto& [j, column] : columns) q[j] = reader.Number(column);
+    data.readings.push_back(kin::FromArray(q));
+    lines.push_back(reader.line());
+    if (jig) {
+      const Eigen::Quaterniond quat(reader.Number(qw), reader.Number(qx), reader.Number(qy),
+                                    reader.Number(qz));
+      if (!std::isfinite(quat.norm()) || std::abs(quat.norm() - 1.0) > 1e-3) {
+        throw io::InputError(fmt::format("{}:{}: qw, qx, qy, qz is not a unit quaternion",
+                                         input.name(), reader.line()));
+      }
+      data.jig_poses.push_back(quat.normalized().toRotationMatrix());
+    }
+  }
+  // The parameters: those asked, else every sensed joint's zero offset.
+  if (options.parameters.empty()) {
+    for (const auto& [j, column] : columns)
+      id.parameters.push_back(std::string("offset_") + kin::kMasterJointColumns[j]);
+  } else {
+    std::stringstream names(options.parameters);
+    for (std::string name; std::getline(names, name, ',');) id.parameters.push_back(name);
+  }
+  const kin::IdentificationResult result = kin::Identify(geometry, data, id);
+  if (result.status != SolveStatus::kOk) {
+    std::string message = result.message;
+    // "pose i" of the data is a line of the file.
+    const std::size_t at = message.find("pose ");
+    if (at == 0) {
+      const int pose = std::atoi(message.c_str() + 5);
+      if (pose >= 1 && pose <= static_cast<int>(lines.size()))
+        message = fmt::format("line {}{}", lines[static_cast<std::size_t>(pose - 1)],
+                              message.substr(message.find(':')));
+    }
+    throw io::InputError(fmt::format("{}: {}", input.name(), message));
+  }
+  for (const kin::IdentifiedParameter& p : result.parameters) {
+    if (p.observable) {
+      fmt::print(stderr, "spmtwin calibrate: {:<11} {:+.6e} rad  (std {:.2e} rad)\n", p.name, p.value, p.std);
+    } else {
+      fmt::print(stderr, "spmtwin calibrate: {:<11} unobservable from these data: kept nominal\n", p.name);
+    }
+  }
+  fmt::print(stderr, "spmtwin calibrate: {} poses, {} procedure; weighted RMS residual {:.3f} (about 1 when the model fits)\n",
+             result.poses, jig ? "fixture" : "redundancy", result.rms_weighted_residual);
+  io::OutputFile output(options.out, io::OutputFile::Mode::kReplace);
+  WriteThenCommit(output, [&] {
+    output.Write(io::IdentifiedGeometryYaml(geometry.params(), result, input.name()));
   });
   return 0;
 }
@@ -206,6 +305,37 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
   fkm->add_option("--out", fkm_options->out, "Output CSV (default: standard output)");
   fkm->callback(
       [fkm_options, &exit_code] { exit_code = Guarded([&] { return RunFkm(*fkm_options); }); });
+
+  auto calibrate_options = std::make_shared<CalibrateCommandOptions>();
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate",
+      "Kinematic identification from bench data: the sensed joints' zero offsets and, when\n"
+      "asked and observable, the legs' angle errors (src/calibration/identification.h).\n"
+      "Input: a CSV with the columns spmtwin fkm reads (t1A, t1B, t2B, t3B, t1C, and t2C,\n"
+      "t3C if sensed; model angles, rad: a run's log.csv is one), one row per pose. Without\n"
+      "qw,qx,qy,qz columns: the redundancy procedure (the poses unknown); with them: the\n"
+      "fixture procedure (each row's jig pose, --jig-std-deg its accuracy). Readings are\n"
+      "weighted by the realistic sensors' std. Output: an identified-geometry YAML (the\n"
+      "geometry file's keys plus `identified`: offsets, leg errors, each parameter's std,\n"
+      "their correlations), which --geometry takes; parameters the data cannot separate are\n"
+      "reported unobservable and kept nominal. Exit 2 for a malformed file, a NaN reading,\n"
+      "too few poses or an unknown parameter.");
+  calibrate->add_option("--in", calibrate_options->in, "Bench CSV (default: standard input)");
+  calibrate->add_option("--out", calibrate_options->out,
+                        "Identified-geometry YAML (default: standard output)");
+  calibrate->add_option("--geometry", calibrate_options->geometry,
+                        "The nominal geometry YAML (default: docs/CONVENTIONS.md)");
+  calibrate->add_option("--parameters", calibrate_options->parameters,
+                        "Comma-separated, of: offset_t1A, offset_t1B, offset_t2B, offset_t3B, "
+                        "offset_t1C, offset_t2C, offset_t3C, B.alpha, B.beta, B.gamma, B.beta1, "
+                        "B.eta, B.zeta (C.* too), A.gamma, A.zeta (default: the sensed joints' "
+                        "offsets)");
+  calibrate->add_option("--jig-std-deg", calibrate_options->jig_std_deg,
+                        "The jig's accuracy per axis (deg), for a file with jig poses")
+      ->check(CLI::PositiveNumber);
+  calibrate->callback([calibrate_options, &exit_code] {
+    exit_code = Guarded([&] { return RunCalibrate(*calibrate_options); });
+  });
 
   auto ik_options = std::make_shared<IkCommandOptions>();
   CLI::App* ik = app.add_subcommand(

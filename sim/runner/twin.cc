@@ -223,7 +223,18 @@ std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenari
     }
     fixture_error_rad = error.norm();
   }
-  return std::make_unique<MasterSensorStage>(*master_, std::move(model), fixture_error_rad);
+  kin::MasterSensorModel& sensors = *model;
+  auto stage = std::make_unique<MasterSensorStage>(*master_, std::move(model), fixture_error_rad);
+  if (scenario.identification.enabled) {  // the bench procedure, then its offsets off every reading
+    const kin::IdentificationResult result =
+        kin::IdentifyOnBench(sensors, device_, scenario.identification, scenario.sensors.seed);
+    if (result.status != kin::SolveStatus::kOk) {
+      throw io::InputError(fmt::format("{}: calibration.identification: {}", scenario.source,
+                                       result.message));
+    }
+    stage->SetIdentification(result, scenario.identification.fixture ? "fixture" : "redundancy");
+  }
+  return stage;
 }
 
 void Twin::AddController(const io::Scenario& scenario, const io::ControllerSpec& spec,

@@ -23,6 +23,8 @@ using J = MasterJoint;
 struct ParameterRef {
   std::string name;
   int offset_joint = -1;              // a zero offset: the joint's index
+  int harmonic_joint = -1;            // a harmonic coefficient: the joint's index
+  bool sine = false;                  //   its sin (else cos) coefficient
   Leg leg = Leg::kB;                  // else a leg's angle error
   double LegErrors::*field = nullptr;
 };
@@ -33,16 +35,24 @@ std::vector<ParameterRef> AllParameters() {
     all.push_back({std::string("offset_") + kMasterJointColumns[Index(joint)],
                    static_cast<int>(Index(joint))});
   }
+  for (J joint : {J::k1A, J::k1B, J::k2B, J::k3B, J::k1C, J::k2C, J::k3C}) {
+    const std::string column = kMasterJointColumns[Index(joint)];
+    ParameterRef c{"harmonic_" + column + ".cos"}, s{"harmonic_" + column + ".sin"};
+    c.harmonic_joint = s.harmonic_joint = static_cast<int>(Index(joint));
+    s.sine = true;
+    all.push_back(c);
+    all.push_back(s);
+  }
   const std::pair<const char*, double LegErrors::*> fields[] = {
       {"alpha", &LegErrors::alpha_rad}, {"beta", &LegErrors::beta_rad},
       {"gamma", &LegErrors::gamma_rad}, {"beta1", &LegErrors::beta1_rad},
       {"eta", &LegErrors::eta_rad},     {"zeta", &LegErrors::zeta_rad}};
   for (Leg leg : {Leg::kB, Leg::kC}) {
     for (const auto& [name, field] : fields)
-      all.push_back({std::string(LegName(leg)) + "." + name, -1, leg, field});
+      all.push_back({.name = std::string(LegName(leg)) + "." + name, .leg = leg, .field = field});
   }
-  all.push_back({"A.gamma", -1, Leg::kA, &LegErrors::gamma_rad});
-  all.push_back({"A.zeta", -1, Leg::kA, &LegErrors::zeta_rad});
+  all.push_back({.name = "A.gamma", .leg = Leg::kA, .field = &LegErrors::gamma_rad});
+  all.push_back({.name = "A.zeta", .leg = Leg::kA, .field = &LegErrors::zeta_rad});
   return all;
 }
 
@@ -76,14 +86,17 @@ class ReducedProblem {
   const std::vector<Eigen::Matrix3d>& poses() const { return poses_; }
   const std::vector<std::size_t>& used() const { return used_; }
 
-  // The device and offsets of x.
-  void Apply(const Eigen::VectorXd& x, AsBuiltErrors& errors, MasterJointArray& offsets) const {
+  // The device and the joints' correction of x.
+  void Apply(const Eigen::VectorXd& x, AsBuiltErrors& errors, JointCorrection& correction) const {
     errors = AsBuiltErrors{};
-    offsets.fill(0.0);
+    correction = JointCorrection{};
     for (int k = 0; k < parameter_count(); ++k) {
       const ParameterRef& p = parameters_[static_cast<std::size_t>(k)];
       if (p.offset_joint >= 0) {
-        offsets[static_cast<std::size_t>(p.offset_joint)] = x(k);
+        correction.offset_rad[static_cast<std::size_t>(p.offset_joint)] = x(k);
+      } else if (p.harmonic_joint >= 0) {
+        (p.sine ? correction.harmonic_sin_rad
+                : correction.harmonic_cos_rad)[static_cast<std::size_t>(p.harmonic_joint)] = x(k);
       } else {
         errors[p.leg].*(p.field) = x(k);
       }
@@ -94,8 +107,8 @@ class ReducedProblem {
   bool Residuals(const Eigen::VectorXd& x, Eigen::VectorXd& f) {
     f.resize(residual_count());
     AsBuiltErrors errors;
-    MasterJointArray offsets;
-    Apply(x, errors, offsets);
+    JointCorrection correction;
+    Apply(x, errors, correction);
     std::optional<AsBuiltDevice> device;
     try {
       device.emplace(nominal_, errors);
@@ -104,14 +117,14 @@ class ReducedProblem {
     }
     int row = 0;
     for (std::size_t i = 0; i < data_.readings.size(); ++i) {
-      if (!FitPose(*device, offsets, i)) return false;
+      if (!FitPose(*device, correction, i)) return false;
       FusedMeasurement at;
       if (!FusedMeasurementAtPerLeg(device->leg(Leg::kA), device->leg(Leg::kB),
                                     device->leg(Leg::kC), poses_[i], weight_mask(), at))
         return false;
       const MasterJointArray q = ToArray(data_.readings[i]);
       for (std::size_t j : used_)
-        f(row++) = WrapAngle(q[j] - offsets[j] - at.h[j]) / options_.reading_std_rad[j];
+        f(row++) = WrapAngle(q[j] - correction.ReadingOf(j, at.h[j])) / options_.reading_std_rad[j];
       if (!data_.jig_poses.empty()) {
         const Eigen::Vector3d e = RotationFromTo(poses_[i], data_.jig_poses[i]);
         for (int a = 0; a < 3; ++a) f(row++) = e(a) / data_.jig_std_rad;
@@ -128,7 +141,8 @@ class ReducedProblem {
   }
 
   // Gauss-Newton on pose i's orientation for this device and these offsets.
-  bool FitPose(const AsBuiltDevice& device, const MasterJointArray& offsets, std::size_t i) {
+  bool FitPose(const AsBuiltDevice& device, const JointCorrection& correction, std::size_t i) {
+    const MasterJointArray& offsets = correction.offset_rad;
     const MasterJointArray q = ToArray(data_.readings[i]);
     Eigen::Matrix3d& R = poses_[i];
     if (!seeded_[i]) {
@@ -154,9 +168,12 @@ class ReducedProblem {
       Eigen::Vector3d b = Eigen::Vector3d::Zero();
       for (std::size_t j : used_) {
         const double w = 1.0 / (options_.reading_std_rad[j] * options_.reading_std_rad[j]);
-        const Eigen::Vector3d h = at.H.row(static_cast<Eigen::Index>(j)).transpose();
+        // d(reading)/d(angle) = 1 - c sin + s cos.
+        const double slope = 1.0 - correction.harmonic_cos_rad[j] * std::sin(at.h[j]) +
+                             correction.harmonic_sin_rad[j] * std::cos(at.h[j]);
+        const Eigen::Vector3d h = slope * at.H.row(static_cast<Eigen::Index>(j)).transpose();
         N += w * h * h.transpose();
-        b += w * WrapAngle(q[j] - offsets[j] - at.h[j]) * h;
+        b += w * WrapAngle(q[j] - correction.ReadingOf(j, at.h[j])) * h;
       }
       if (!data_.jig_poses.empty()) {  // the prior: R near the jig's pose
         const double w = 1.0 / (data_.jig_std_rad * data_.jig_std_rad);
@@ -221,6 +238,29 @@ struct LmFunctor {
 };
 
 }  // namespace
+
+double JointCorrection::ReadingOf(std::size_t j, double angle) const {
+  return angle + offset_rad[j] + harmonic_cos_rad[j] * std::cos(angle) +
+         harmonic_sin_rad[j] * std::sin(angle);
+}
+
+double JointCorrection::AngleOf(std::size_t j, double reading) const {
+  double angle = reading - offset_rad[j];
+  if (harmonic_cos_rad[j] == 0.0 && harmonic_sin_rad[j] == 0.0) return angle;
+  for (int it = 0; it < 12; ++it) {  // contracts by |(c, s)| a step
+    angle = reading - offset_rad[j] - harmonic_cos_rad[j] * std::cos(angle) -
+            harmonic_sin_rad[j] * std::sin(angle);
+  }
+  return angle;
+}
+
+bool JointCorrection::IsZero() const {
+  for (std::size_t j = 0; j < kMasterJointCount; ++j) {
+    if (offset_rad[j] != 0.0 || harmonic_cos_rad[j] != 0.0 || harmonic_sin_rad[j] != 0.0)
+      return false;
+  }
+  return true;
+}
 
 std::vector<std::string> IdentifiableParameterNames() {
   std::vector<std::string> names;
@@ -358,7 +398,12 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
     const double dof = static_cast<double>(result.residuals - 3 * result.poses -
                                            static_cast<int>(observable.size()));
     result.rms_weighted_residual = dof > 0 ? std::sqrt(f.squaredNorm() / dof) : 0.0;
-    problem.Apply(x, result.errors, result.offsets_rad);
+    // Residuals larger than the sigmas say (errors they do not describe: harmonics, play)
+    // widen the parameters' uncertainty by as much (the a-posteriori variance factor).
+    if (result.rms_weighted_residual > 1.0)
+      covariance *= result.rms_weighted_residual * result.rms_weighted_residual;
+    problem.Apply(x, result.errors, result.correction);
+    result.offsets_rad = result.correction.offset_rad;
     result.poses_R = problem.poses();
   }
   int k = 0;

@@ -13,7 +13,8 @@
 // (its own 3 unknowns), and Eigen's Levenberg-Marquardt (unsupported/Eigen/
 // NonLinearOptimization, forward-difference Jacobian through the pose fits) minimises the
 // poses' weighted residuals over p alone. The parameters' covariance is (J^T J)^-1 of that
-// reduced Jacobian at the solution (the poses marginalised). Parameters the data cannot
+// reduced Jacobian at the solution (the poses marginalised), times the weighted residuals'
+// mean square when it exceeds 1 (errors the sigmas do not describe). Parameters the data cannot
 // separate are found before the solve (column by column, in the order asked, a parameter
 // whose Jacobian column is within `observability_tolerance` of the span of those before it)
 // and reported as unobservable, kept at their nominal value, never invented.
@@ -32,9 +33,22 @@
 
 namespace spmtwin::kin {
 
+// What the identification says of each sensed joint's reading of its angle theta:
+//   reading = theta + offset + c cos(theta) + s sin(theta)
+// (a zero offset, and an encoder's once-per-revolution error A sin(theta + phase) =
+// A sin(phase) cos(theta) + A cos(phase) sin(theta)).
+struct JointCorrection {
+  MasterJointArray offset_rad{}, harmonic_cos_rad{}, harmonic_sin_rad{};
+  double ReadingOf(std::size_t joint, double angle_rad) const;
+  // The angle whose reading this is (the inverse, by fixed point: |c|, |s| << 1).
+  double AngleOf(std::size_t joint, double reading_rad) const;
+  bool IsZero() const;
+};
+
 // The parameters that can be asked for, by name:
 //   offset_t1A, offset_t1B, offset_t2B, offset_t3B, offset_t1C, offset_t2C, offset_t3C
 //     (a sensed joint's zero offset: the reading minus the joint's angle, rad);
+//   harmonic_t1A, ... (a sensed joint's encoder harmonic: its two coefficients c, s);
 //   B.alpha, B.beta, B.gamma, B.beta1, B.eta, B.zeta (and C.*), A.gamma, A.zeta
 //     (a leg's angle errors, rad: LegErrors).
 std::vector<std::string> IdentifiableParameterNames();
@@ -71,6 +85,7 @@ struct IdentificationResult {
   Eigen::MatrixXd correlation;
   AsBuiltErrors errors;           // the identified leg errors (0 where not asked)
   MasterJointArray offsets_rad{};  // the identified zero offsets (0 where not asked)
+  JointCorrection correction;      // the offsets and harmonics: what to take off readings
   double rms_weighted_residual = 0.0;  // sqrt(chi^2 / (residuals - unknowns)): ~1 if the model fits
   int poses = 0, residuals = 0, evaluations = 0;
   std::vector<Eigen::Matrix3d> poses_R;  // the fitted orientations

@@ -1,0 +1,147 @@
+#include "io/identified_file.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "io/input_error.h"
+#include "io/yaml_fields.h"
+
+namespace spmtwin::io {
+namespace {
+
+const char* const kLegFields[] = {"alpha", "beta", "gamma", "beta1", "eta", "zeta"};
+
+double kin::LegErrors::*LegField(const std::string& name) {
+  if (name == "alpha") return &kin::LegErrors::alpha_rad;
+  if (name == "beta") return &kin::LegErrors::beta_rad;
+  if (name == "gamma") return &kin::LegErrors::gamma_rad;
+  if (name == "beta1") return &kin::LegErrors::beta1_rad;
+  if (name == "eta") return &kin::LegErrors::eta_rad;
+  if (name == "zeta") return &kin::LegErrors::zeta_rad;
+  return nullptr;
+}
+
+}  // namespace
+
+IdentifiedCalibration LoadIdentifiedCalibration(const std::string& path) {
+  IdentifiedCalibration calibration;
+  YamlMap file(LoadYamlFile(path), path, "");
+  if (!file.Has("identified")) return calibration;
+  calibration.present = true;
+  YamlMap identified = file.Map("identified");
+  if (identified.Has("joint_offsets_rad")) {
+    YamlMap offsets = identified.Map("joint_offsets_rad");
+    for (std::size_t j = 0; j < kin::kMasterJointCount; ++j) {
+      const std::string column = kin::kMasterJointColumns[j];
+      if (offsets.Has(column)) calibration.offsets_rad[j] = offsets.Number(column);
+      if (std::abs(calibration.offsets_rad[j]) > 0.5)
+        offsets.Fail(column, "an offset beyond 0.5 rad is no calibration of this device");
+    }
+    offsets.Finish();
+  }
+  calibration.correction.offset_rad = calibration.offsets_rad;
+  if (identified.Has("joint_harmonics_rad")) {  // reading += c cos(angle) + s sin(angle)
+    YamlMap harmonics = identified.Map("joint_harmonics_rad");
+    for (std::size_t j = 0; j < kin::kMasterJointCount; ++j) {
+      const std::string column = kin::kMasterJointColumns[j];
+      if (!harmonics.Has(column)) continue;
+      YamlMap h = harmonics.Map(column);
+      calibration.correction.harmonic_cos_rad[j] = h.Number("cos", 0.0);
+      calibration.correction.harmonic_sin_rad[j] = h.Number("sin", 0.0);
+      if (std::hypot(calibration.correction.harmonic_cos_rad[j],
+                     calibration.correction.harmonic_sin_rad[j]) > 0.1)
+        h.Fail("", "a harmonic beyond 0.1 rad is no encoder of this device");
+      h.Finish();
+    }
+    harmonics.Finish();
+  }
+  if (identified.Has("leg_errors_rad")) {
+    YamlMap legs = identified.Map("leg_errors_rad");
+    for (const char* leg_name : {"A", "B", "C"}) {
+      if (!legs.Has(leg_name)) continue;
+      YamlMap leg = legs.Map(leg_name);
+      const kin::Leg k = leg_name[0] == 'A' ? kin::Leg::kA : leg_name[0] == 'B' ? kin::Leg::kB : kin::Leg::kC;
+      for (const char* field : kLegFields) {
+        if (leg.Has(field)) calibration.leg_errors[k].*LegField(field) = leg.Number(field);
+      }
+      leg.Finish();
+    }
+    legs.Finish();
+  }
+  identified.Allow("report");
+  identified.Finish();
+  return calibration;
+}
+
+std::string IdentifiedGeometryYaml(const kin::MasterGeometryParams& p,
+                                   const kin::IdentificationResult& r, const std::string& source) {
+  std::string y = fmt::format(
+      "# An identified geometry (spmtwin calibrate, from {}): the nominal device's keys, then\n"
+      "# what the identification found. Any --geometry takes it; spmtwin fkm also takes the\n"
+      "# joint offsets off its input readings. Angles in rad.\n",
+      source);
+  y += fmt::format("alpha_rad: {}\nbeta_rad: {}\ngamma_rad: {}\nbeta1_rad: {}\neta_B_rad: {}\n",
+                   p.alpha, p.beta, p.gamma, p.beta1, p.eta_B);
+  y += fmt::format("eta_C_rad: {}\nzeta_A_rad: {}\nzeta_B_rad: {}\nzeta_C_rad: {}\n", p.eta_C,
+                   p.zeta_A, p.zeta_B, p.zeta_C);
+  y += fmt::format("working_mode_B: {}\nworking_mode_C: {}\n", p.working_mode_B, p.working_mode_C);
+  y += fmt::format(
+      "leg_A:\n  u_joint_depth_m: {}\n  platform_joint_radius_m: {}\n  link2_length_m: {}\n"
+      "  link3_length_m: {}\n",
+      p.leg_A_chain.u_joint_depth_m, p.leg_A_chain.platform_joint_radius_m,
+      p.leg_A_chain.link2_length_m, p.leg_A_chain.link3_length_m);
+  y += "identified:\n  joint_offsets_rad:   # reading = joint angle + offset\n";
+  bool any_offset = false;
+  for (const kin::IdentifiedParameter& q : r.parameters) {
+    if (q.name.rfind("offset_", 0) == 0 && q.observable) {
+      y += fmt::format("    {}: {}\n", q.name.substr(7), q.value);
+      any_offset = true;
+    }
+  }
+  if (!any_offset) y += "    {}\n";
+  y += "  joint_harmonics_rad: # reading += cos * cos(angle) + sin * sin(angle)\n";
+  bool any_harmonic = false;
+  for (std::size_t j = 0; j < kin::kMasterJointCount; ++j) {
+    const double hc = r.correction.harmonic_cos_rad[j], hs = r.correction.harmonic_sin_rad[j];
+    if (hc == 0.0 && hs == 0.0) continue;
+    y += fmt::format("    {}: {{cos: {}, sin: {}}}\n", kin::kMasterJointColumns[j], hc, hs);
+    any_harmonic = true;
+  }
+  if (!any_harmonic) y += "    {}\n";
+  y += "  leg_errors_rad:      # added to the nominal parameters of that leg\n";
+  bool any_leg = false;
+  for (const char* leg : {"A", "B", "C"}) {
+    std::string entries;
+    for (const kin::IdentifiedParameter& q : r.parameters) {
+      if (q.name.rfind(std::string(leg) + ".", 0) == 0 && q.observable)
+        entries += fmt::format("      {}: {}\n", q.name.substr(2), q.value);
+    }
+    if (!entries.empty()) {
+      y += fmt::format("    {}:\n{}", leg, entries);
+      any_leg = true;
+    }
+  }
+  if (!any_leg) y += "    {}\n";
+  y += fmt::format("  report:\n    poses: {}\n    readings: {}\n    rms_weighted_residual: {}\n",
+                   r.poses, r.residuals, r.rms_weighted_residual);
+  y += "    parameters:        # value and std in rad; unobservable: kept nominal (0)\n";
+  for (const kin::IdentifiedParameter& q : r.parameters) {
+    if (q.observable) {
+      y += fmt::format("      {}: {{value: {}, std: {}, observable: true}}\n", q.name, q.value,
+                       q.std);
+    } else {
+      y += fmt::format("      {}: {{observable: false}}\n", q.name);
+    }
+  }
+  y += "    correlation:       # of the observable parameters, in the order above\n";
+  for (Eigen::Index i = 0; i < r.correlation.rows(); ++i) {
+    y += "      - [";
+    for (Eigen::Index c = 0; c < r.correlation.cols(); ++c)
+      y += fmt::format("{}{:.4f}", c == 0 ? "" : ", ", r.correlation(i, c));
+    y += "]\n";
+  }
+  return y;
+}
+
+}  // namespace spmtwin::io

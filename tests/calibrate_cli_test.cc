@@ -1,0 +1,139 @@
+// `spmtwin calibrate` end to end: bench readings of a device with known zero offsets give an
+// identified geometry with those offsets, which `spmtwin fkm --geometry` then takes off the
+// readings; the fixture procedure; and bad bench files refused with exit code 2 and the line.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "io/csv_table.h"
+#include "io/identified_file.h"
+#include "src/calibration/identification.h"
+#include "src/master/workspace.h"
+#include "src/math/rotation.h"
+#include "tests/test_support.h"
+
+namespace spmtwin {
+namespace {
+
+namespace fs = std::filesystem;
+using kin::MasterJoint;
+const std::string kCli = SPMTWIN_CLI_PATH;
+
+kin::MasterJointArray Offsets() {
+  kin::MasterJointArray o{};
+  o[kin::Index(MasterJoint::k1A)] = 0.0031;
+  o[kin::Index(MasterJoint::k1B)] = -0.0022;
+  o[kin::Index(MasterJoint::k2B)] = 0.0047;
+  o[kin::Index(MasterJoint::k3B)] = -0.0013;
+  o[kin::Index(MasterJoint::k1C)] = 0.0009;
+  return o;
+}
+
+// Bench readings of the nominal device with Offsets() at `poses` workspace poses; with
+// `jig`, each row's pose too.
+std::string BenchCsv(const fs::path& file, int poses, bool jig,
+                     std::vector<Eigen::Matrix3d>* truth = nullptr) {
+  const kin::AsBuiltDevice device = kin::AsBuiltDevice::Nominal(kin::MasterGeometry::Default());
+  std::ofstream out(file);
+  out << "t1A,t1B,t2B,t3B,t1C" << (jig ? ",qw,qx,qy,qz" : "") << "\n";
+  for (const Eigen::Matrix3d& R : kin::SampleWorkspace(poses, 17)) {
+    const kin::MasterJointAngles q = *kin::DeviceReadings(device, Offsets(), R);
+    out << fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", q.leg_A.theta1, q.leg_B.theta1,
+                       q.leg_B.theta2, q.leg_B.theta3, q.leg_C.theta1);
+    if (jig) {
+      const Eigen::Quaterniond quat(R);
+      out << fmt::format(",{:.17g},{:.17g},{:.17g},{:.17g}", quat.w(), quat.x(), quat.y(), quat.z());
+    }
+    out << "\n";
+    if (truth != nullptr) truth->push_back(R);
+  }
+  return file.string();
+}
+
+TEST(Calibrate, TheIdentifiedOffsetsComeOffTheReadingsInFkm) {
+  const fs::path dir = testing::FreshTestDir();
+  std::vector<Eigen::Matrix3d> truth;
+  const std::string bench = BenchCsv(dir / "bench.csv", 40, false, &truth);
+  const std::string identified = (dir / "identified.yaml").string();
+  const testing::CommandRun run =
+      testing::RunCommand(kCli + " calibrate --in " + bench + " --out " + identified);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("redundancy procedure"), std::string::npos) << run.err;
+  const io::IdentifiedCalibration c = io::LoadIdentifiedCalibration(identified);
+  ASSERT_TRUE(c.present);
+  for (MasterJoint joint : {MasterJoint::k1A, MasterJoint::k1B, MasterJoint::k2B, MasterJoint::k3B,
+                            MasterJoint::k1C}) {
+    EXPECT_NEAR(c.offsets_rad[kin::Index(joint)], Offsets()[kin::Index(joint)], 1e-9);
+  }
+  for (const char* method : {"serial", "classic", "fused"}) {
+    const testing::CommandRun fkm = testing::RunCommand(
+        kCli + " fkm --method " + method + " --geometry " + identified + " --in " + bench);
+    ASSERT_EQ(fkm.exit_code, 0) << fkm.err;
+    std::istringstream out(fkm.out);
+    io::CsvReader csv(out, "fkm output");
+    double worst = 0.0;
+    for (const Eigen::Matrix3d& R : truth) {
+      ASSERT_TRUE(csv.Next());
+      const Eigen::Quaterniond q(csv.Number(csv.Column("qw")), csv.Number(csv.Column("qx")),
+                                 csv.Number(csv.Column("qy")), csv.Number(csv.Column("qz")));
+      worst = std::max(worst, kin::RotationAngleBetween(q.toRotationMatrix(), R));
+    }
+    EXPECT_LE(worst, 1e-8) << method;
+  }
+}
+
+TEST(Calibrate, TheFixtureProcedureNeedsTheJigsAccuracy) {
+  const fs::path dir = testing::FreshTestDir();
+  const std::string bench = BenchCsv(dir / "jig.csv", 6, true);
+  const testing::CommandRun without = testing::RunCommand(kCli + " calibrate --in " + bench);
+  EXPECT_EQ(without.exit_code, 2);
+  EXPECT_NE(without.err.find("--jig-std-deg"), std::string::npos) << without.err;
+  const testing::CommandRun run = testing::RunCommand(
+      kCli + " calibrate --in " + bench + " --jig-std-deg 0.001 --parameters "
+             "offset_t1A,offset_t1B,offset_t2B,offset_t3B,offset_t1C,B.alpha --out " +
+      (dir / "id.yaml").string());
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("fixture procedure"), std::string::npos) << run.err;
+  const io::IdentifiedCalibration c = io::LoadIdentifiedCalibration((dir / "id.yaml").string());
+  EXPECT_NEAR(c.offsets_rad[kin::Index(MasterJoint::k2B)], Offsets()[kin::Index(MasterJoint::k2B)], 1e-9);
+  EXPECT_NEAR(c.leg_errors.B.alpha_rad, 0.0, 1e-9);
+}
+
+TEST(Calibrate, BadBenchFilesAreRefusedNamingTheLine) {
+  const fs::path dir = testing::FreshTestDir();
+  const std::string good = BenchCsv(dir / "good.csv", 20, false);
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(good);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  const auto write = [&](const std::string& name, std::vector<std::string> rows) {
+    std::ofstream out(dir / name);
+    for (const std::string& row : rows) out << row << "\n";
+    return (dir / name).string();
+  };
+  std::vector<std::string> nan_rows = lines;
+  nan_rows[7] = "0.1,0.2,nan,0.3,0.4";
+  std::vector<std::string> short_rows = lines;
+  short_rows[5] = "0.1,0.2";
+  const struct {
+    std::string arguments, expected;
+  } cases[] = {
+      {"--in " + write("nan.csv", nan_rows), "nan.csv: line 8: t2B is not a finite reading"},
+      {"--in " + write("short.csv", short_rows), "short.csv:6"},
+      {"--in " + write("two.csv", {lines[0], lines[1], lines[2]}), "more poses are needed"},
+      {"--in " + good + " --parameters offset_t9Z", "unknown parameter 'offset_t9Z'"},
+      {"--in " + write("no_leg_B.csv", {"t1A,t1B,t1C", "0,0,0"}), "t2B"},
+  };
+  for (const auto& c : cases) {
+    const testing::CommandRun run = testing::RunCommand(kCli + " calibrate " + c.arguments);
+    EXPECT_EQ(run.exit_code, 2) << c.arguments << ": " << run.err;
+    EXPECT_NE(run.err.find(c.expected), std::string::npos) << c.arguments << ": " << run.err;
+  }
+}
+
+}  // namespace
+}  // namespace spmtwin
