@@ -327,7 +327,8 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
                         "The nominal geometry YAML (default: docs/CONVENTIONS.md)");
   calibrate->add_option("--parameters", calibrate_options->parameters,
                         "Comma-separated, of: offset_t1A, offset_t1B, offset_t2B, offset_t3B, "
-                        "offset_t1C, offset_t2C, offset_t3C, B.alpha, B.beta, B.gamma, B.beta1, "
+                        "offset_t1C, offset_t2C, offset_t3C, harmonic_<joint>.cos and .sin (an "
+                        "encoder's once-per-revolution error), B.alpha, B.beta, B.gamma, B.beta1, "
                         "B.eta, B.zeta (C.* too), A.gamma, A.zeta (default: the sensed joints' "
                         "offsets)");
   calibrate->add_option("--jig-std-deg", calibrate_options->jig_std_deg,

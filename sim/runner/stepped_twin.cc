@@ -56,27 +56,23 @@ void SteppedTwin::Step(std::span<const double> ctrl) {
   mjData* d = twin_->data();
   for (int i = 0; i < m->nu; ++i) d->ctrl[i] += ctrl[static_cast<std::size_t>(i)];
   // The paused tick's physics step, then on to the next tick.
+  if (EndStep()) AdvanceToTick();
+}
+
+bool SteppedTwin::EndStep() {
   const StepResult result = twin_->loop().EndStep();
-  if (!result.sound()) {
-    done_ = true;
-    status_ = "diverged";
-    message_ = result.message;
-    return;
-  }
-  AdvanceToTick();
+  if (result.sound()) return true;
+  done_ = true;
+  status_ = "diverged";
+  message_ = result.message;
+  return false;
 }
 
 void SteppedTwin::AdvanceToTick() {
   try {
     while (twin_->loop().steps() < total_steps_) {
       if (twin_->loop().BeginStep()) return;  // paused at the tick
-      const StepResult result = twin_->loop().EndStep();
-      if (!result.sound()) {
-        done_ = true;
-        status_ = "diverged";
-        message_ = result.message;
-        return;
-      }
+      if (!EndStep()) return;
     }
   } catch (const ControllerFailure& error) {
     done_ = true;

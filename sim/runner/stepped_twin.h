@@ -55,6 +55,8 @@ class SteppedTwin {
  private:
   // Steps until a tick has run (paused there) or the run ends.
   void AdvanceToTick();
+  // Ends the physics step begun; false (and the run ended, diverged) when it was unsound.
+  bool EndStep();
 
   io::Scenario scenario_;
   ControllerRegistry registry_;
