@@ -579,7 +579,8 @@ Scenario LoadScenarioYaml(const YAML::Node& document, const std::string& path) {
     if (calibration.Has("identification")) {
       YamlMap identification = calibration.Map("identification");
       s.identification = LoadIdentification(identification);
-      s.identification.zero_self_rotation = s.device.pinned;  // a pinned Z5A keeps phi = 0
+      // The procedure moves the free platform (the pin is set after it, for the experiment).
+      s.identification.zero_self_rotation = false;
     }
   }
   if (s.sensors_enabled && !s.calibration.enabled) {

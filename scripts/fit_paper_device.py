@@ -89,7 +89,7 @@ calibration:
   # sweeps/calibration_table2.yaml runs the three side by side):
   identification:
     procedure: none              # none: the paper's one-pose calibration alone | redundancy | fixture
-    poses: 300                   # redundancy: poses the hand visits (phi = 0: the pin)
+    poses: 300                   # redundancy: poses the hand visits (the free platform: the pin set after)
     jig_poses: 40                # fixture: the jig's known poses
     jig_std_deg: 0.005           # fixture: the jig's accuracy per axis
     samples_per_pose: 10         # readings averaged at each pose

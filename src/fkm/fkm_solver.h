@@ -37,10 +37,10 @@ struct FkmSolverOptions {
   // (ClassicFkmTrack); false solves the polynomial every time.
   bool tracking = true;
   Leg serial_leg = Leg::kB;  // serial: the RRR leg carrying the sensors (B or C)
-  FkmOptions fkm;
+  FkmOptions fkm{};
   // Fused: the joints it fuses and their readings' std; from the previous answer when
   // `tracking`, else from leg B's serial chain.
-  FusedFkmOptions fused;
+  FusedFkmOptions fused{};
 };
 
 // Runs one method on successive joint readings. Keeps a pointer to `geometry`, which must
