@@ -16,7 +16,8 @@
 
 namespace spmtwin::kin {
 
-// The paper's three methods (section 4; docs/CONVENTIONS.md, "The forward models") and the
+// The paper's three methods (section 4; docs/CONVENTIONS.md, "The paper's three forward
+// models, and a fourth") and the
 // fused one (src/fkm/fused_fkm.h): every sensor in one weighted least-squares fit.
 enum class FkmMethod { kClassic, kImproved, kSerial, kFused };
 
