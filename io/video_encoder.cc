@@ -21,6 +21,7 @@
 
 #include <fmt/format.h>
 
+#include "io/cpu_time.h"
 #include "io/output_file.h"
 
 extern char** environ;
@@ -213,8 +214,7 @@ int Mp4Encoder::Wait() {
   while (wait4(pid_, &status, 0, &usage) < 0 && errno == EINTR) {
   }
   pid_ = -1;
-  cpu_s_ += static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-            1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  cpu_s_ += CpuSeconds(usage);
   return status;
 }
 

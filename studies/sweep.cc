@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <ctime>
 #include <exception>
 #include <filesystem>
 #include <map>
@@ -15,11 +14,11 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "io/cpu_time.h"
 #include "io/csv_table.h"
 #include "io/input_error.h"
 #include "io/output_folder.h"
 #include "io/stop_request.h"
-#include "sim/runner/cpu_time.h"
 #include "sim/runner/scenario_runner.h"
 #include "studies/monte_carlo.h"
 #include "studies/worker_threads.h"
@@ -158,7 +157,7 @@ class SweepShard {
          k = next_++) {
       const io::SweepRun& run = all_runs_[static_cast<std::size_t>(todo_[k])];
       sim::RunSummary summary;
-      const double cpu_start = sim::ThreadCpuSeconds();
+      const double cpu_start = io::ThreadCpuSeconds();
       try {
         const io::Scenario seeded = io::WithSeed(scenarios_[run.point], run.seed);
         const sim::RunOptions options{.write_log = false,
@@ -179,7 +178,7 @@ class SweepShard {
       for (std::size_t i = 0; i < sweep_.keys.size(); ++i)
         result.keys.emplace_back(sweep_.keys[i], sweep_.points[run.point].text[i]);
       Flatten(summary.json, "", result.figures);
-      result.cpu_s = sim::ThreadCpuSeconds() - cpu_start;
+      result.cpu_s = io::ThreadCpuSeconds() - cpu_start;
       Finish(run, result, summary);
     }
   }

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "sim/runner/cpu_time.h"
+#include "io/cpu_time.h"
 
 namespace spmtwin::sim {
 
@@ -68,7 +68,7 @@ void RenderWorker::Run() {
     jobs_.pop_front();
     running_job_ = true;
     lock.unlock();
-    const double start_cpu_s = ThreadCpuSeconds();
+    const double start_cpu_s = io::ThreadCpuSeconds();
     std::exception_ptr error;
     try {
       if (job.model != scratch_model) {
@@ -81,7 +81,7 @@ void RenderWorker::Run() {
     } catch (...) {
       error = std::current_exception();
     }
-    const double seconds = ThreadCpuSeconds() - start_cpu_s;
+    const double seconds = io::ThreadCpuSeconds() - start_cpu_s;
     lock.lock();
     cpu_s_ += seconds;
     running_job_ = false;

@@ -1,7 +1,5 @@
 #include "sim/runner/scenario_runner.h"
 
-#include <sys/resource.h>
-
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -13,13 +11,13 @@
 #include <fmt/format.h>
 
 #include "io/build_info.h"
+#include "io/cpu_time.h"
 #include "io/input_error.h"
 #include "io/output_file.h"
 #include "io/output_folder.h"
 #include "io/stop_request.h"
 #include "sim/controllers/fkm_monitor.h"
 #include "sim/runner/controller_registry.h"
-#include "sim/runner/cpu_time.h"
 #include "sim/runner/log_table.h"
 #include "sim/runner/render_worker.h"
 #include "sim/runner/snapshotter.h"
@@ -35,7 +33,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
-
 
 FailureReason ReasonOf(Divergence divergence) {
   switch (divergence) {
@@ -67,18 +64,6 @@ class Progress {
   const io::Scenario& scenario_;
   Clock::time_point start_ = Clock::now(), last_ = start_;
 };
-
-// The CPU time of this whole process and of the children it has waited for, s.
-double ProcessCpuSeconds() {
-  double total = 0.0;
-  for (int who : {RUSAGE_SELF, RUSAGE_CHILDREN}) {
-    rusage usage{};
-    if (getrusage(who, &usage) != 0) continue;
-    total += static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-             1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-  }
-  return total;
-}
 
 // Steps the twin for the scenario's duration, recording every tick; stops at divergence.
 // Images are only copied states here: the render worker draws them.
@@ -160,7 +145,7 @@ nlohmann::ordered_json SummaryDocument(const io::Scenario& scenario, const RunSu
   j.Number("render", worker.cpu_seconds());
   j.Number("encode", video.encoder_cpu_seconds());
   j.Number("total", r.loop_cpu_s + worker.cpu_seconds() + video.encoder_cpu_seconds());
-  j.Number("process", ProcessCpuSeconds());  // all of this process's threads (a sweep's other
+  j.Number("process", io::ProcessCpuSeconds());  // all of this process's threads (a sweep's other
   j.EndObject();                              // runs too, Mesa's threads) and its encoders
   if (twin != nullptr) {
     for (const Recorder* recorder : twin->summary_recorders()) recorder->Summarize(j);
@@ -219,7 +204,7 @@ void CheckTwinBuilds(const io::Scenario& scenario) {
 RunSummary RunScenario(const io::Scenario& scenario, const std::string& output_dir,
                        std::FILE* progress, const RunOptions& options) {
   const auto start = Clock::now();
-  const double start_cpu_s = ThreadCpuSeconds();
+  const double start_cpu_s = io::ThreadCpuSeconds();
   const fs::path dir(output_dir.empty() ? scenario.output_dir : output_dir);
   std::optional<io::OutputFolder> folder;
   if (options.write_files) folder.emplace(dir, io::IsRunOutput, options.overwrite);
@@ -268,7 +253,7 @@ RunSummary RunScenario(const io::Scenario& scenario, const std::string& output_d
     summary.ticks = twin->loop().ticks();
   }
   summary.wall_s = Seconds(Clock::now() - start);
-  summary.loop_cpu_s = ThreadCpuSeconds() - start_cpu_s;
+  summary.loop_cpu_s = io::ThreadCpuSeconds() - start_cpu_s;
   summary.json = SummaryDocument(scenario, summary, twin.get(), snapshots, video, render_worker);
   if (!options.write_files) return summary;
   try {
