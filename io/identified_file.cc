@@ -8,22 +8,6 @@
 #include "io/yaml_fields.h"
 
 namespace spmtwin::io {
-namespace {
-
-const char* const kLegFields[] = {"alpha", "beta", "gamma", "beta1", "eta", "zeta"};
-
-double kin::LegErrors::*LegField(const std::string& name) {
-  if (name == "alpha") return &kin::LegErrors::alpha_rad;
-  if (name == "beta") return &kin::LegErrors::beta_rad;
-  if (name == "gamma") return &kin::LegErrors::gamma_rad;
-  if (name == "beta1") return &kin::LegErrors::beta1_rad;
-  if (name == "eta") return &kin::LegErrors::eta_rad;
-  if (name == "zeta") return &kin::LegErrors::zeta_rad;
-  return nullptr;
-}
-
-}  // namespace
-
 IdentifiedCalibration LoadIdentifiedCalibration(const std::string& path) {
   IdentifiedCalibration calibration;
   YamlMap file(LoadYamlFile(path), path, "");
@@ -34,13 +18,13 @@ IdentifiedCalibration LoadIdentifiedCalibration(const std::string& path) {
     YamlMap offsets = identified.Map("joint_offsets_rad");
     for (std::size_t j = 0; j < kin::kMasterJointCount; ++j) {
       const std::string column = kin::kMasterJointColumns[j];
-      if (offsets.Has(column)) calibration.offsets_rad[j] = offsets.Number(column);
-      if (std::abs(calibration.offsets_rad[j]) > 0.5)
+      double& offset = calibration.correction.offset_rad[j];
+      if (offsets.Has(column)) offset = offsets.Number(column);
+      if (std::abs(offset) > 0.5)
         offsets.Fail(column, "an offset beyond 0.5 rad is no calibration of this device");
     }
     offsets.Finish();
   }
-  calibration.correction.offset_rad = calibration.offsets_rad;
   if (identified.Has("joint_harmonics_rad")) {  // reading += c cos(angle) + s sin(angle)
     YamlMap harmonics = identified.Map("joint_harmonics_rad");
     for (std::size_t j = 0; j < kin::kMasterJointCount; ++j) {
@@ -62,8 +46,8 @@ IdentifiedCalibration LoadIdentifiedCalibration(const std::string& path) {
       if (!legs.Has(leg_name)) continue;
       YamlMap leg = legs.Map(leg_name);
       const kin::Leg k = leg_name[0] == 'A' ? kin::Leg::kA : leg_name[0] == 'B' ? kin::Leg::kB : kin::Leg::kC;
-      for (const char* field : kLegFields) {
-        if (leg.Has(field)) calibration.leg_errors[k].*LegField(field) = leg.Number(field);
+      for (const kin::LegErrorAngle& angle : kin::kLegErrorAngles) {
+        if (leg.Has(angle.name)) calibration.leg_errors[k].*angle.field = leg.Number(angle.name);
       }
       leg.Finish();
     }

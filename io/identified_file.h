@@ -15,9 +15,8 @@
 namespace spmtwin::io {
 
 struct IdentifiedCalibration {
-  bool present = false;                // the file has an `identified` section
-  kin::MasterJointArray offsets_rad{};  // reading = angle + offset (0 where not identified)
-  kin::JointCorrection correction;     // offsets and encoder harmonics (AngleOf: the angle read)
+  bool present = false;             // the file has an `identified` section
+  kin::JointCorrection correction;  // offsets and encoder harmonics (AngleOf: the angle read)
   kin::AsBuiltErrors leg_errors;
 };
 

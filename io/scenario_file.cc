@@ -578,9 +578,9 @@ Scenario LoadScenarioYaml(const YAML::Node& document, const std::string& path) {
     s.calibration = LoadCalibration(calibration);
     if (calibration.Has("identification")) {
       YamlMap identification = calibration.Map("identification");
+      // The procedure moves the free platform, also on a pinned device: the pin is set after
+      // it, for the experiment (on a phi = 0 bench the redundancy procedure leaves a bias).
       s.identification = LoadIdentification(identification);
-      // The procedure moves the free platform (the pin is set after it, for the experiment).
-      s.identification.zero_self_rotation = false;
     }
   }
   if (s.sensors_enabled && !s.calibration.enabled) {

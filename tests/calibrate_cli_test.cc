@@ -66,7 +66,7 @@ TEST(Calibrate, TheIdentifiedOffsetsComeOffTheReadingsInFkm) {
   ASSERT_TRUE(c.present);
   for (MasterJoint joint : {MasterJoint::k1A, MasterJoint::k1B, MasterJoint::k2B, MasterJoint::k3B,
                             MasterJoint::k1C}) {
-    EXPECT_NEAR(c.offsets_rad[kin::Index(joint)], Offsets()[kin::Index(joint)], 1e-9);
+    EXPECT_NEAR(c.correction.offset_rad[kin::Index(joint)], Offsets()[kin::Index(joint)], 1e-9);
   }
   for (const char* method : {"serial", "classic", "fused"}) {
     const testing::CommandRun fkm = testing::RunCommand(
@@ -98,7 +98,7 @@ TEST(Calibrate, TheFixtureProcedureNeedsTheJigsAccuracy) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.err.find("fixture procedure"), std::string::npos) << run.err;
   const io::IdentifiedCalibration c = io::LoadIdentifiedCalibration((dir / "id.yaml").string());
-  EXPECT_NEAR(c.offsets_rad[kin::Index(MasterJoint::k2B)], Offsets()[kin::Index(MasterJoint::k2B)], 1e-9);
+  EXPECT_NEAR(c.correction.offset_rad[kin::Index(MasterJoint::k2B)], Offsets()[kin::Index(MasterJoint::k2B)], 1e-9);
   EXPECT_NEAR(c.leg_errors.B.alpha_rad, 0.0, 1e-9);
 }
 

@@ -24,12 +24,6 @@ using J = MasterJoint;
 
 const MasterGeometry& Geometry() { return MasterGeometry::Default(); }
 
-// The rotation vector e with R_true = Exp(e) R_estimate (base frame).
-Eigen::Vector3d ErrorVector(const Eigen::Matrix3d& R_true, const Eigen::Matrix3d& R_estimate) {
-  const Eigen::AngleAxisd e(R_true * R_estimate.transpose());
-  return e.angle() * e.axis();
-}
-
 TEST(FusedFkm, DefaultStdsAreTheRealisticSensorsReadingStd) {
   const MasterSensorSpec realistic = RealisticMasterSensors(1);
   const MasterJointArray fused = FusedFkmOptions::DefaultFusedReadingStd();
@@ -123,7 +117,7 @@ TEST(FusedFkm, ItsCovarianceIsHonestOverAMonteCarloOfIndependentReadings) {
   for (int i = 0; i < kTrials; ++i) {
     const FusedFkmResult r = FusedFkm(Geometry(), trials.readings[i], nullptr, {}, {});
     ASSERT_EQ(r.status, SolveStatus::kOk) << i;
-    const Eigen::Vector3d e = ErrorVector(trials.truth[i], r.R_0E);
+    const Eigen::Vector3d e = RotationVectorBetween(r.R_0E, trials.truth[i]);
     nees_sum += e.dot(r.covariance_rad2.inverse() * e);
   }
   const double mean = nees_sum / kTrials;

@@ -92,7 +92,7 @@ TEST(Identification, RecoversOffsetsAndLegErrorsFromANoiseFreeJig) {
   EXPECT_NEAR(r.errors.B.alpha_rad, 0.002, 1e-9);
   EXPECT_NEAR(r.errors.C.beta_rad, -0.0015, 1e-9);
   for (J joint : {J::k1A, J::k1B, J::k2B, J::k3B, J::k1C})
-    EXPECT_NEAR(r.offsets_rad[Index(joint)], offsets[Index(joint)], 1e-9) << Index(joint);
+    EXPECT_NEAR(r.correction.offset_rad[Index(joint)], offsets[Index(joint)], 1e-9) << Index(joint);
 }
 
 TEST(Identification, RecoversAnEncodersHarmonicAndTheCorrectionInvertsIt) {
@@ -115,7 +115,7 @@ TEST(Identification, RecoversAnEncodersHarmonicAndTheCorrectionInvertsIt) {
   EXPECT_NEAR(r.correction.harmonic_cos_rad[Index(J::k2B)], 0.012, 1e-9);
   EXPECT_NEAR(r.correction.harmonic_sin_rad[Index(J::k2B)], -0.018, 1e-9);
   for (J joint : {J::k1A, J::k1B, J::k2B, J::k3B, J::k1C})
-    EXPECT_NEAR(r.offsets_rad[Index(joint)], truth.offset_rad[Index(joint)], 1e-9);
+    EXPECT_NEAR(r.correction.offset_rad[Index(joint)], truth.offset_rad[Index(joint)], 1e-9);
   for (double angle : {-3.0, -1.0, 0.0, 0.5, 2.9}) {
     const std::size_t j = Index(J::k2B);
     EXPECT_NEAR(r.correction.AngleOf(j, truth.ReadingOf(j, angle)), angle, 1e-9);

@@ -86,5 +86,21 @@ TEST(RotationAngleBetween, AccurateForTinyAndLargeAngles) {
   }
 }
 
+// Exp and its inverse in the base frame: RotatedBy(e, R) is Eigen's AngleAxis(e) R, on both
+// sides of the series' 1e-2 rad switch, and RotationVectorBetween undoes it.
+TEST(RotationVector, ExpAndItsInverseRoundTrip) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  const Eigen::Matrix3d R = Rz(0.4) * Rx(1.2) * Rz(-0.7);
+  for (double angle : {0.0, 1e-12, 1e-6, 9.9e-3, 1.01e-2, 0.5, 2.0, kPi - 1e-6}) {
+    const Eigen::Vector3d e = angle * axis;
+    const Eigen::Matrix3d turned = RotatedBy(e, R);
+    const Eigen::Matrix3d expected = Eigen::AngleAxisd(angle, axis).toRotationMatrix() * R;
+    EXPECT_LE((turned - expected).cwiseAbs().maxCoeff(), 4e-16) << angle;
+    EXPECT_LE((RotationVectorBetween(R, turned) - e).norm(), 1e-14 + 1e-9 * angle) << angle;
+    const Eigen::Quaterniond q(R), q_turned(turned);
+    EXPECT_LE((RotationVectorBetween(q, q_turned) - e).norm(), 1e-14 + 1e-9 * angle) << angle;
+  }
+}
+
 }  // namespace
 }  // namespace spmtwin::kin

@@ -17,8 +17,8 @@
 #include "io/input_error.h"
 #include "src/calibration/identification.h"
 #include "src/fkm/fkm_solver.h"
-#include "src/fkm/fused_fkm.h"
 #include "src/master/master_ikm.h"
+#include "src/sensors/sensor_model.h"
 #include "src/master/master_jacobian.h"
 #include "src/math/rotation.h"
 
@@ -126,7 +126,7 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   InputStream input(options.in);
   io::CsvReader reader(input.stream(), input.name());
   // The sensed joints: the columns present (leg A's passive joints are never used).
-  const kin::MasterJointArray realistic = kin::FusedFkmOptions::DefaultFusedReadingStd();
+  const kin::MasterSensorSpec realistic = kin::RealisticMasterSensors(1);
   kin::IdentificationOptions id;
   std::vector<std::pair<std::size_t, int>> columns;
   for (kin::MasterJoint joint : {kin::MasterJoint::k1A, kin::MasterJoint::k1B, kin::MasterJoint::k2B,
@@ -136,7 +136,7 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
     const int column = reader.Column(kin::kMasterJointColumns[j]);
     if (column < 0) continue;
     columns.emplace_back(j, column);
-    id.reading_std_rad[j] = realistic[j] > 0.0 ? realistic[j] : realistic[kin::Index(kin::MasterJoint::k2B)];
+    id.reading_std_rad[j] = kin::ReadingStd(realistic.joints[j]);
   }
   for (const char* needed : {"t1B", "t2B", "t3B"}) reader.RequireColumn(needed);
   const int qw = reader.Column("qw"), qx = reader.Column("qx"), qy = reader.Column("qy"),

@@ -7,6 +7,7 @@
 #include "src/core/units.h"
 #include "src/math/rotation.h"
 #include "src/math/statistics.h"
+#include "src/sensors/sensor_model.h"
 
 namespace spmtwin::sim {
 namespace {
@@ -59,8 +60,7 @@ FkmMonitorOptions ParseFkmMonitorParams(ControllerParams& params,
     params.Fail("phi_min_theta_deg", "must be in [0, 90] deg");
   options.phi_min_theta_rad = min_theta_deg * kin::kDegToRad;
   // The fused method's joints, each weighted by its sensor's random error.
-  const kin::MasterJointArray realistic = kin::FusedFkmOptions::DefaultFusedReadingStd();
-  const double realistic_passive = realistic[kin::Index(kin::MasterJoint::k2B)];
+  const kin::MasterSensorSpec realistic = kin::RealisticMasterSensors(1);
   std::vector<std::string> fused_names = params.Strings("fused_joints");
   if (!params.Has("fused_joints")) fused_names = {"t1A", "t1B", "t1C", "t2B", "t3B"};
   options.fused.reading_std_rad.fill(0.0);
@@ -78,7 +78,7 @@ FkmMonitorOptions ParseFkmMonitorParams(ControllerParams& params,
       params.Fail("fused_joints", "'" + name + "' is listed twice");
     const double sensed = reading_std_rad != nullptr ? (*reading_std_rad)[j] : 0.0;
     options.fused.reading_std_rad[j] =
-        sensed > 0.0 ? sensed : (realistic[j] > 0.0 ? realistic[j] : realistic_passive);
+        sensed > 0.0 ? sensed : kin::ReadingStd(realistic.joints[j]);
   }
   if (fused_names.size() < 3) params.Fail("fused_joints", "needs at least 3 joints");
   return options;
@@ -169,9 +169,8 @@ void FkmMonitor::Record(const ControlTick& tick, LogRow& row) {
     if (options_.methods[i] == kin::FkmMethod::kFused) {
       double nees = NAN;
       if (has_value) {  // e: the rotation vector from the answer to the truth, base frame
-        const Eigen::AngleAxisd e(truth * q.conjugate());
-        const Eigen::Vector3d e_vec = e.angle() * e.axis();
-        nees = e_vec.dot(sample.covariance_rad2.ldlt().solve(e_vec));
+        const Eigen::Vector3d e = kin::RotationVectorBetween(q, truth);
+        nees = e.dot(sample.covariance_rad2.ldlt().solve(e));
         if (std::isfinite(nees)) {
           st.nees_sum += nees;
           ++st.nees_count;

@@ -111,10 +111,7 @@ void VideoRecorder::Finish() {
 
 void VideoRecorder::Abort(const std::string& why) {
   if (!enabled_) return;
-  for (auto& encoder : encoders_) {
-    encoder.reset();  // stops its ffmpeg and removes its partial file
-  }
-  encoders_.clear();
+  encoders_.clear();  // each stops its ffmpeg and removes its partial file
   files_.clear();
   status_ = "not written: " + why;
 }

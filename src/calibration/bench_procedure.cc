@@ -22,17 +22,12 @@ IdentificationResult IdentifyOnBench(MasterSensorModel& sensors, const AsBuiltDe
   std::normal_distribution<double> normal(0.0, 1.0);
   int max_delay = 0;
   for (const JointSensorSpec& s : sensors.spec().joints) max_delay = std::max(max_delay, s.delay_ticks);
-  for (Eigen::Matrix3d R : SampleWorkspace(procedure.poses, seed ^ 0x5bd1e995u, procedure.workspace)) {
-    if (procedure.zero_self_rotation) {
-      EulerZXZ e = EulerFromRotation(R);
-      e.phi = 0.0;
-      R = RotationFromEuler(e);
-    }
+  for (const Eigen::Matrix3d& R :
+       SampleWorkspace(procedure.poses, seed ^ 0x5bd1e995u, procedure.workspace)) {
     Eigen::Matrix3d actual = R;
     if (procedure.fixture) {  // the jig holds the platform off its nominal pose by its error
       const Eigen::Vector3d error(normal(rng), normal(rng), normal(rng));
-      const double angle = procedure.jig_std_rad * error.norm();
-      if (angle > 0.0) actual = Eigen::AngleAxisd(angle, error.normalized()).toRotationMatrix() * R;
+      actual = RotatedBy(procedure.jig_std_rad * error, R);
       data.jig_poses.push_back(R);
     }
     const IkmResult truth = device.InverseKinematics(actual);

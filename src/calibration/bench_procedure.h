@@ -22,8 +22,7 @@ struct BenchProcedure {
   int poses = 100;             // poses visited (the jig's K for b)
   int samples_per_pose = 10;   // readings averaged at each pose
   double jig_std_rad = 0.0;    // b: the jig's accuracy per axis
-  bool zero_self_rotation = false;  // poses with phi = 0 (a device whose Z5A is pinned)
-  Workspace workspace;
+  Workspace workspace;         // where the poses are drawn (the free platform's)
   std::vector<std::string> parameters;  // default: the sensed joints' zero offsets
   // The sensed joints the identification uses (their std from the sensors' ReadingStd).
   std::vector<MasterJoint> joints{MasterJoint::k1A, MasterJoint::k1B, MasterJoint::k2B,

@@ -43,23 +43,15 @@ std::vector<ParameterRef> AllParameters() {
     all.push_back(c);
     all.push_back(s);
   }
-  const std::pair<const char*, double LegErrors::*> fields[] = {
-      {"alpha", &LegErrors::alpha_rad}, {"beta", &LegErrors::beta_rad},
-      {"gamma", &LegErrors::gamma_rad}, {"beta1", &LegErrors::beta1_rad},
-      {"eta", &LegErrors::eta_rad},     {"zeta", &LegErrors::zeta_rad}};
   for (Leg leg : {Leg::kB, Leg::kC}) {
-    for (const auto& [name, field] : fields)
-      all.push_back({.name = std::string(LegName(leg)) + "." + name, .leg = leg, .field = field});
+    for (const LegErrorAngle& angle : kLegErrorAngles) {
+      all.push_back(
+          {.name = std::string(LegName(leg)) + "." + angle.name, .leg = leg, .field = angle.field});
+    }
   }
   all.push_back({.name = "A.gamma", .leg = Leg::kA, .field = &LegErrors::gamma_rad});
   all.push_back({.name = "A.zeta", .leg = Leg::kA, .field = &LegErrors::zeta_rad});
   return all;
-}
-
-// The rotation vector e with R_a = Exp(e) R_b (base frame).
-Eigen::Vector3d RotationFromTo(const Eigen::Matrix3d& R_b, const Eigen::Matrix3d& R_a) {
-  const Eigen::AngleAxisd e(R_a * R_b.transpose());
-  return e.angle() * e.axis();
 }
 
 // The weighted residuals of every pose for a parameter vector, each pose's orientation
@@ -71,7 +63,10 @@ class ReducedProblem {
       : nominal_(nominal), data_(data), options_(options), parameters_(std::move(parameters)) {
     for (std::size_t j = 0; j < kMasterJointCount; ++j) {
       const double s = options.reading_std_rad[j];
-      if (std::isfinite(s) && s > 0.0) used_.push_back(j);
+      if (std::isfinite(s) && s > 0.0) {
+        used_.push_back(j);
+        mask_[j] = 1.0;
+      }
     }
     poses_.assign(data.readings.size(), Eigen::Matrix3d::Identity());
     seeded_.assign(data.readings.size(), false);
@@ -82,8 +77,8 @@ class ReducedProblem {
     return per_pose * static_cast<int>(data_.readings.size());
   }
   int parameter_count() const { return static_cast<int>(parameters_.size()); }
-  const std::vector<ParameterRef>& parameters() const { return parameters_; }
   const std::vector<Eigen::Matrix3d>& poses() const { return poses_; }
+  // The sensed joints (a reading std > 0), in the order of MasterJoint.
   const std::vector<std::size_t>& used() const { return used_; }
 
   // The device and the joints' correction of x.
@@ -120,13 +115,13 @@ class ReducedProblem {
       if (!FitPose(*device, correction, i)) return false;
       FusedMeasurement at;
       if (!FusedMeasurementAtPerLeg(device->leg(Leg::kA), device->leg(Leg::kB),
-                                    device->leg(Leg::kC), poses_[i], weight_mask(), at))
+                                    device->leg(Leg::kC), poses_[i], mask_, at))
         return false;
       const MasterJointArray q = ToArray(data_.readings[i]);
       for (std::size_t j : used_)
         f(row++) = WrapAngle(q[j] - correction.ReadingOf(j, at.h[j])) / options_.reading_std_rad[j];
       if (!data_.jig_poses.empty()) {
-        const Eigen::Vector3d e = RotationFromTo(poses_[i], data_.jig_poses[i]);
+        const Eigen::Vector3d e = RotationVectorBetween(poses_[i], data_.jig_poses[i]);
         for (int a = 0; a < 3; ++a) f(row++) = e(a) / data_.jig_std_rad;
       }
     }
@@ -134,12 +129,6 @@ class ReducedProblem {
   }
 
  private:
-  MasterJointArray weight_mask() const {
-    MasterJointArray mask{};
-    for (std::size_t j : used_) mask[j] = 1.0;
-    return mask;
-  }
-
   // Gauss-Newton on pose i's orientation for this device and these offsets.
   bool FitPose(const AsBuiltDevice& device, const JointCorrection& correction, std::size_t i) {
     const MasterJointArray& offsets = correction.offset_rad;
@@ -158,11 +147,10 @@ class ReducedProblem {
       }
       seeded_[i] = true;
     }
-    const MasterJointArray mask = weight_mask();
     for (int it = 0; it < 12; ++it) {
       FusedMeasurement at;
       if (!FusedMeasurementAtPerLeg(device.leg(Leg::kA), device.leg(Leg::kB),
-                                    device.leg(Leg::kC), R, mask, at))
+                                    device.leg(Leg::kC), R, mask_, at))
         return false;
       Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
       Eigen::Vector3d b = Eigen::Vector3d::Zero();
@@ -178,13 +166,12 @@ class ReducedProblem {
       if (!data_.jig_poses.empty()) {  // the prior: R near the jig's pose
         const double w = 1.0 / (data_.jig_std_rad * data_.jig_std_rad);
         N += w * Eigen::Matrix3d::Identity();
-        b += w * RotationFromTo(R, data_.jig_poses[i]);
+        b += w * RotationVectorBetween(R, data_.jig_poses[i]);
       }
       const Eigen::Vector3d delta = N.inverse() * b;
       if (!delta.allFinite()) return false;
-      const double angle = delta.norm();
-      if (angle > 0.0) R = Eigen::AngleAxisd(angle, delta / angle).toRotationMatrix() * R;
-      if (angle < 1e-15) break;
+      R = RotatedBy(delta, R);
+      if (delta.norm() < 1e-15) break;
     }
     // Keep R a rotation (products drift).
     R = Eigen::Quaterniond(R).normalized().toRotationMatrix();
@@ -196,6 +183,7 @@ class ReducedProblem {
   const IdentificationOptions& options_;
   std::vector<ParameterRef> parameters_;
   std::vector<std::size_t> used_;
+  MasterJointArray mask_{};  // 1 for the sensed joints
   std::vector<Eigen::Matrix3d> poses_;
   std::vector<bool> seeded_;
 };
@@ -247,19 +235,15 @@ double JointCorrection::ReadingOf(std::size_t j, double angle) const {
 double JointCorrection::AngleOf(std::size_t j, double reading) const {
   double angle = reading - offset_rad[j];
   if (harmonic_cos_rad[j] == 0.0 && harmonic_sin_rad[j] == 0.0) return angle;
-  for (int it = 0; it < 12; ++it) {  // contracts by |(c, s)| a step
-    angle = reading - offset_rad[j] - harmonic_cos_rad[j] * std::cos(angle) -
-            harmonic_sin_rad[j] * std::sin(angle);
+  // Contracts by |(c, s)| a step: a few steps reach rounding (it runs on every reading).
+  for (int it = 0; it < 20; ++it) {
+    const double next = reading - offset_rad[j] - harmonic_cos_rad[j] * std::cos(angle) -
+                        harmonic_sin_rad[j] * std::sin(angle);
+    const bool converged = std::abs(next - angle) <= 1e-15;
+    angle = next;
+    if (converged) break;
   }
   return angle;
-}
-
-bool JointCorrection::IsZero() const {
-  for (std::size_t j = 0; j < kMasterJointCount; ++j) {
-    if (offset_rad[j] != 0.0 || harmonic_cos_rad[j] != 0.0 || harmonic_sin_rad[j] != 0.0)
-      return false;
-  }
-  return true;
 }
 
 std::vector<std::string> IdentifiableParameterNames() {
@@ -299,11 +283,7 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
   }
   if (asked.empty()) return fail(SolveStatus::kInvalidInput, "no parameter to identify");
   // The data, checked.
-  std::vector<std::size_t> used;
-  for (std::size_t j = 0; j < kMasterJointCount; ++j) {
-    const double s = options.reading_std_rad[j];
-    if (std::isfinite(s) && s > 0.0) used.push_back(j);
-  }
+  ReducedProblem full(nominal, data, options, asked);
   const std::size_t b = Index(J::k1B);
   if (options.reading_std_rad[b] <= 0.0 || options.reading_std_rad[b + 1] <= 0.0 ||
       options.reading_std_rad[b + 2] <= 0.0)
@@ -316,7 +296,7 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
   }
   for (std::size_t i = 0; i < data.readings.size(); ++i) {
     const MasterJointArray q = ToArray(data.readings[i]);
-    for (std::size_t j : used) {
+    for (std::size_t j : full.used()) {
       if (!IsJointReading(q[j])) {
         return fail(SolveStatus::kInvalidInput,
                     "pose " + std::to_string(i + 1) + ": " + kMasterJointColumns[j] +
@@ -325,7 +305,6 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
     }
   }
   result.poses = static_cast<int>(data.readings.size());
-  ReducedProblem full(nominal, data, options, asked);
   result.residuals = full.residual_count();
   const int unknowns = 3 * result.poses + static_cast<int>(asked.size());
   if (result.residuals < unknowns) {
@@ -403,7 +382,6 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
     if (result.rms_weighted_residual > 1.0)
       covariance *= result.rms_weighted_residual * result.rms_weighted_residual;
     problem.Apply(x, result.errors, result.correction);
-    result.offsets_rad = result.correction.offset_rad;
     result.poses_R = problem.poses();
   }
   int k = 0;

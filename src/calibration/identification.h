@@ -42,7 +42,6 @@ struct JointCorrection {
   double ReadingOf(std::size_t joint, double angle_rad) const;
   // The angle whose reading this is (the inverse, by fixed point: |c|, |s| << 1).
   double AngleOf(std::size_t joint, double reading_rad) const;
-  bool IsZero() const;
 };
 
 // The parameters that can be asked for, by name:
@@ -83,9 +82,8 @@ struct IdentificationResult {
   std::vector<IdentifiedParameter> parameters;  // in the order asked
   // Correlations of the observable parameters, in their order in `parameters`.
   Eigen::MatrixXd correlation;
-  AsBuiltErrors errors;           // the identified leg errors (0 where not asked)
-  MasterJointArray offsets_rad{};  // the identified zero offsets (0 where not asked)
-  JointCorrection correction;      // the offsets and harmonics: what to take off readings
+  AsBuiltErrors errors;        // the identified leg errors (0 where not asked)
+  JointCorrection correction;  // the offsets and harmonics (0 where not asked): off readings
   double rms_weighted_residual = 0.0;  // sqrt(chi^2 / (residuals - unknowns)): ~1 if the model fits
   int poses = 0, residuals = 0, evaluations = 0;
   std::vector<Eigen::Matrix3d> poses_R;  // the fitted orientations

@@ -28,27 +28,13 @@ bool LegFullyUsed(const MasterJointArray& used, J first) {
   return used[i] > 0.0 && used[i + 1] > 0.0 && used[i + 2] > 0.0;
 }
 
-bool IsLegAPassive(J joint) {
-  return joint == J::k2A || joint == J::k3A || joint == J::k4A || joint == J::k5A;
-}
-
-// Exp(delta) R: the rotation by the rotation vector delta (base frame) after R (Rodrigues;
-// its coefficients by their series below 1e-2 rad, exact to rounding there).
-Eigen::Matrix3d RotateBy(const Eigen::Vector3d& delta, const Eigen::Matrix3d& R) {
-  const double angle_squared = delta.squaredNorm();
-  double a, b;  // sin(t) / t and (1 - cos(t)) / t^2
-  if (angle_squared < 1e-4) {
-    const double t2 = angle_squared;
-    a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0));
-    b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
-  } else {
-    const double t = std::sqrt(angle_squared);
-    a = std::sin(t) / t;
-    b = (1.0 - std::cos(t)) / angle_squared;
-  }
-  Eigen::Matrix3d K;
-  K << 0.0, -delta.z(), delta.y(), delta.z(), 0.0, -delta.x(), -delta.y(), delta.x(), 0.0;
-  return R + a * (K * R) + b * (K * (K * R));
+// Whether `options` fuses joint j: a finite, positive std, and not one of leg A's passive
+// joints (no sensor of this device reads them).
+bool IsFused(const FusedFkmOptions& options, std::size_t j) {
+  const J joint = static_cast<J>(j);
+  const bool leg_A_passive = joint == J::k2A || joint == J::k3A || joint == J::k4A || joint == J::k5A;
+  const double s = options.reading_std_rad[j];
+  return !leg_A_passive && std::isfinite(s) && s > 0.0;
 }
 
 // atan2(s, c), for a residual: exact to rounding, with a polynomial when |s| << c (the
@@ -185,7 +171,7 @@ Solve GaussNewton(const MasterGeometry& geometry, const Readings& r, const Eigen
     if (!invertible || !(det > 0.0)) return s;
     const Eigen::Vector3d delta = s.covariance * b;
     if (!delta.allFinite()) return s;
-    s.R = RotateBy(delta, s.R);
+    s.R = RotatedBy(delta, s.R);
     const double step = delta.norm();
     s.travel += step;
     s.information = N;
@@ -223,9 +209,7 @@ MasterJointArray FusedFkmOptions::DefaultFusedReadingStd() {
 std::vector<MasterJoint> FusedInputs(const FusedFkmOptions& options) {
   std::vector<MasterJoint> joints;
   for (std::size_t j = 0; j < kMasterJointCount; ++j) {
-    const double s = options.reading_std_rad[j];
-    if (!IsLegAPassive(static_cast<J>(j)) && std::isfinite(s) && s > 0.0)
-      joints.push_back(static_cast<J>(j));
+    if (IsFused(options, j)) joints.push_back(static_cast<J>(j));
   }
   return joints;
 }
@@ -241,11 +225,13 @@ bool FusedMeasurementAtPerLeg(const MasterGeometry& leg_A, const MasterGeometry&
   Measurement at;
   if (!MeasureAt(leg_A, leg_B, leg_C, R_0E, used, at)) return false;
   for (std::size_t j = 0; j < kMasterJointCount; ++j) {
-    out.h[j] = used[j] > 0.0 ? std::atan2(at.sin_h[j], at.cos_h[j]) : 0.0;
+    const auto row = static_cast<Eigen::Index>(j);
     if (used[j] > 0.0) {
-      out.H.row(static_cast<Eigen::Index>(j)) = at.H.row(static_cast<Eigen::Index>(j));
+      out.h[j] = std::atan2(at.sin_h[j], at.cos_h[j]);
+      out.H.row(row) = at.H.row(row);
     } else {
-      out.H.row(static_cast<Eigen::Index>(j)).setZero();
+      out.h[j] = 0.0;
+      out.H.row(row).setZero();
     }
   }
   return true;
@@ -259,9 +245,9 @@ FusedFkmResult FusedFkm(const MasterGeometry& geometry, const MasterJointAngles&
   Readings readings;
   readings.value = ToArray(q);
   for (std::size_t j = 0; j < kMasterJointCount; ++j) {
-    const double s = options.reading_std_rad[j];
-    if (IsLegAPassive(static_cast<J>(j)) || !std::isfinite(s) || s <= 0.0) continue;
+    if (!IsFused(options, j)) continue;
     if (!IsJointReading(readings.value[j])) return result;  // kInvalidInput
+    const double s = options.reading_std_rad[j];
     readings.weight[j] = 1.0 / (s * s);
     const SinCosValue trig = SinCos(readings.value[j]);
     readings.sin_q[j] = trig.sin;

@@ -33,6 +33,21 @@ struct LegErrors {
                                                Eigen::Vector3d::Zero()};
 };
 
+// A leg's angle errors by the names files and the identification give them, in this order
+// (leg A has only gamma and zeta).
+struct LegErrorAngle {
+  const char* name;
+  double LegErrors::*field;
+};
+inline constexpr std::array<LegErrorAngle, 6> kLegErrorAngles = {{
+    {"alpha", &LegErrors::alpha_rad},
+    {"beta", &LegErrors::beta_rad},
+    {"gamma", &LegErrors::gamma_rad},
+    {"beta1", &LegErrors::beta1_rad},
+    {"eta", &LegErrors::eta_rad},
+    {"zeta", &LegErrors::zeta_rad},
+}};
+
 struct AsBuiltErrors {
   LegErrors A, B, C;
   UruChainDimensions leg_A_chain_error_m{0.0, 0.0, 0.0, 0.0};  // added to the nominal dimensions

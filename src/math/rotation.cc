@@ -81,6 +81,17 @@ double RotationAngleBetween(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R
   return std::atan2(sin_angle, std::clamp(cos_angle, -1.0, 1.0));
 }
 
+Eigen::Vector3d RotationVectorBetween(const Eigen::Matrix3d& R_from, const Eigen::Matrix3d& R_to) {
+  const Eigen::AngleAxisd e(R_to * R_from.transpose());
+  return e.angle() * e.axis();
+}
+
+Eigen::Vector3d RotationVectorBetween(const Eigen::Quaterniond& q_from,
+                                      const Eigen::Quaterniond& q_to) {
+  const Eigen::AngleAxisd e(q_to * q_from.conjugate());
+  return e.angle() * e.axis();
+}
+
 double RotationAngleBetween(const Eigen::Quaterniond& q_a, const Eigen::Quaterniond& q_b) {
   const Eigen::Quaterniond d = q_a.conjugate() * q_b;
   return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));

@@ -1,7 +1,10 @@
 // Rotation helpers shared by every model: elementary rotations, the paper's ZXZ Euler
-// angles, canonical quaternions and the geodesic angle between two orientations.
-// Conventions: ../shared/spec/docs/CONVENTIONS.md, section "Frames".
+// angles, canonical quaternions, the geodesic angle between two orientations and rotation
+// vectors (the exponential map and its inverse, in the base frame).
+// Conventions: docs/CONVENTIONS.md, section "Frames".
 #pragma once
+
+#include <cmath>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -59,5 +62,30 @@ Eigen::Quaterniond CanonicalQuaternion(const Eigen::Quaterniond& q);
 double RotationAngleBetween(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b);
 // The same for unit quaternions (either sign of each).
 double RotationAngleBetween(const Eigen::Quaterniond& q_a, const Eigen::Quaterniond& q_b);
+
+// The rotation vector e (rad, base frame, |e| <= pi) with R_to = Exp(e) R_from.
+Eigen::Vector3d RotationVectorBetween(const Eigen::Matrix3d& R_from, const Eigen::Matrix3d& R_to);
+Eigen::Vector3d RotationVectorBetween(const Eigen::Quaterniond& q_from,
+                                      const Eigen::Quaterniond& q_to);
+
+// Exp(e) R: R turned by the rotation vector e (rad, base frame). Rodrigues' formula, its
+// coefficients by their series below 1e-2 rad (exact to rounding there); inline, for the
+// Gauss-Newton loops that call it every step.
+inline Eigen::Matrix3d RotatedBy(const Eigen::Vector3d& e, const Eigen::Matrix3d& R) {
+  const double angle_squared = e.squaredNorm();
+  double a, b;  // sin(t) / t and (1 - cos(t)) / t^2
+  if (angle_squared < 1e-4) {
+    const double t2 = angle_squared;
+    a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0));
+    b = 0.5 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0)));
+  } else {
+    const double t = std::sqrt(angle_squared);
+    a = std::sin(t) / t;
+    b = (1.0 - std::cos(t)) / angle_squared;
+  }
+  Eigen::Matrix3d K;
+  K << 0.0, -e.z(), e.y(), e.z(), 0.0, -e.x(), -e.y(), e.x(), 0.0;
+  return R + a * (K * R) + b * (K * (K * R));
+}
 
 }  // namespace spmtwin::kin
