@@ -98,7 +98,7 @@ std::string IdentifiedGeometryYaml(const kin::MasterGeometryParams& p,
   for (const char* leg : {"A", "B", "C"}) {
     std::string entries;
     for (const kin::IdentifiedParameter& q : r.parameters) {
-      if (q.name.rfind(std::string(leg) + ".", 0) == 0 && q.observable)
+      if (q.name.rfind(std::string(leg) + ".", 0) == 0 && (q.observable || q.from_prior))
         entries += fmt::format("      {}: {}\n", q.name.substr(2), q.value);
     }
     if (!entries.empty()) {
@@ -109,16 +109,20 @@ std::string IdentifiedGeometryYaml(const kin::MasterGeometryParams& p,
   if (!any_leg) y += "    {}\n";
   y += fmt::format("  report:\n    poses: {}\n    readings: {}\n    rms_weighted_residual: {}\n",
                    r.poses, r.residuals, r.rms_weighted_residual);
-  y += "    parameters:        # value and std in rad; unobservable: kept nominal (0)\n";
+  y += "    parameters:        # value and std in rad; unobservable: kept nominal (0), or\n"
+       "                       # from_prior: held by the legs' tolerance\n";
   for (const kin::IdentifiedParameter& q : r.parameters) {
     if (q.observable) {
       y += fmt::format("      {}: {{value: {}, std: {}, observable: true}}\n", q.name, q.value,
                        q.std);
+    } else if (q.from_prior) {
+      y += fmt::format("      {}: {{value: {}, std: {}, observable: false, from_prior: true}}\n",
+                       q.name, q.value, q.std);
     } else {
       y += fmt::format("      {}: {{observable: false}}\n", q.name);
     }
   }
-  y += "    correlation:       # of the observable parameters, in the order above\n";
+  y += "    correlation:       # of the parameters with a value, in the order above\n";
   for (Eigen::Index i = 0; i < r.correlation.rows(); ++i) {
     y += "      - [";
     for (Eigen::Index c = 0; c < r.correlation.cols(); ++c)

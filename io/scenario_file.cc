@@ -258,6 +258,13 @@ kin::BenchProcedure LoadIdentification(YamlMap& map) {
   } else if (spec.fixture) {
     map.Fail("", "a fixture procedure needs the jig's accuracy, jig_std_deg");
   }
+  if (map.HasAngle("leg_tolerance")) {  // the prior on the leg errors (one std)
+    spec.leg_error_prior_std_rad = map.Angle("leg_tolerance");
+    if (!(spec.leg_error_prior_std_rad >= 0.0) || spec.leg_error_prior_std_rad > kin::kDegToRad) {
+      map.Fail(map.Has("leg_tolerance_rad") ? "leg_tolerance_rad" : "leg_tolerance_deg",
+               "must be in [0, 1] deg");
+    }
+  }
   if (map.Has("parameters")) {
     const YAML::Node list = map.Raw("parameters");
     const std::vector<std::string> known = kin::IdentifiableParameterNames();
@@ -269,7 +276,7 @@ kin::BenchProcedure LoadIdentification(YamlMap& map) {
       spec.parameters.push_back(item.Scalar());
     }
   }
-  map.Finish({"jig_std_deg", "jig_std_rad"});
+  map.Finish({"jig_std_deg", "jig_std_rad", "leg_tolerance_deg", "leg_tolerance_rad"});
   return spec;
 }
 

@@ -28,12 +28,13 @@
 
 #include "sim/slave_forces.h"
 #include "src/core/joint_angles.h"
+#include "src/master/as_built.h"
 #include "src/master/master_geometry.h"
 
 namespace spmtwin::sim {
 
 // Changes whenever a type in this header changes in a way that breaks compiled plugins.
-inline constexpr int kControllerAbiVersion = 2;
+inline constexpr int kControllerAbiVersion = 3;
 
 // What a controller sees at a tick: the state at time_s with positions and sensors
 // computed (mjData::sensordata holds the position-stage sensors). Read only.
@@ -159,6 +160,10 @@ struct ControllerContext {
   // The std (rad) of each joint reading's random error (noise and quantisation,
   // kin::ReadingStd), in the order of MasterJoint; nullptr with exact sensors.
   const kin::MasterJointArray* joint_reading_std_rad = nullptr;
+  // The device the readings are read through (kin::FkmSolver's model constructor): the
+  // nominal device of `geometry`, or, after the scenario's calibration.identification
+  // identified leg errors, that device with them. Never null.
+  const kin::AsBuiltDevice* master_model = nullptr;
 };
 
 // The table entry of a controller: what a plugin exports, and how built-ins register.

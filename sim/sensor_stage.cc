@@ -29,8 +29,9 @@ void MasterSensorStage::Summarize(SummaryWriter& summary) const {
     for (const kin::IdentifiedParameter& p : r.parameters) {
       summary.BeginObject(p.name);
       summary.Integer("observable", p.observable ? 1 : 0);
+      summary.Integer("from_prior", p.from_prior ? 1 : 0);
       summary.Number("value_rad", p.value);
-      summary.Number("std_rad", p.observable ? p.std : NAN);
+      summary.Number("std_rad", p.observable || p.from_prior ? p.std : NAN);
       summary.EndObject();
     }
     summary.EndObject();

@@ -5,7 +5,9 @@
 
 #include "src/core/units.h"
 #include "src/fkm/classic_fkm.h"
+#include "src/master/as_built.h"
 #include "src/master/master_ikm.h"
+#include "src/master/workspace.h"
 #include "src/math/rotation.h"
 #include "tests/test_support.h"
 
@@ -97,6 +99,37 @@ TEST(FkmSolver, NonFiniteOrAbsurdInputIsInvalid) {
   MasterJointAngles q = MasterGeometry::Default().home_joint_angles();
   q.leg_B.theta1 += 20.0 * kPi;
   EXPECT_EQ(FkmSolver(MasterGeometry::Default(), FkmMethod::kSerial).Solve(q).status, SolveStatus::kOk);
+}
+
+// Through a device model (one geometry per leg): every method reads a device as built as
+// that device, each to its own precision (the closed forms by their fixed point), where the
+// nominal reading of the same device is off by its leg errors.
+TEST(FkmSolver, ReadsTheJointsThroughADeviceModel) {
+  const MasterGeometry& g = MasterGeometry::Default();
+  const AsBuiltDevice device(g, DrawAsBuiltErrors({.angle_std_rad = 0.1 * kDegToRad}, 7));
+  const std::vector<Eigen::Matrix3d> poses = SampleWorkspace(400, 11);
+  for (FkmMethod method : AllFkmMethods()) {
+    for (bool tracking : {false, true}) {
+      FkmSolver through_model(device, method, {.tracking = tracking});
+      FkmSolver nominal(g, method, {.tracking = tracking});
+      double worst = 0.0, nominal_best = 1.0;
+      for (const Eigen::Matrix3d& R_0E : poses) {
+        const IkmResult readings = device.InverseKinematics(R_0E);
+        ASSERT_TRUE(HasValue(readings.status));
+        const FkmResult result = through_model.Solve(readings.q);
+        ASSERT_TRUE(HasValue(result.status)) << MethodName(method);
+        worst = std::max(worst, RotationAngleBetween(result.R_0E, R_0E));
+        const FkmResult off = nominal.Solve(readings.q);
+        if (HasValue(off.status))
+          nominal_best = std::min(nominal_best, RotationAngleBetween(off.R_0E, R_0E));
+      }
+      EXPECT_LE(worst, 1e-9) << MethodName(method) << (tracking ? " tracking" : "");
+      EXPECT_GE(nominal_best, 1e-6) << MethodName(method);  // the test can tell them apart
+      RecordProperty(std::string(MethodName(method)) + (tracking ? "_tracking" : "") +
+                         "_worst_rad",
+                     testing::Scientific(worst));
+    }
+  }
 }
 
 }  // namespace

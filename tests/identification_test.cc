@@ -172,6 +172,53 @@ TEST(Identification, AParameterTheDataCannotSeparateIsFlaggedNotInvented) {
   EXPECT_EQ(r.parameters[2].value, 0.0);
 }
 
+// Bench readings cannot tell a rotated handle (or a base turned about its vertical) from
+// rotated axes: with every leg angle asked, four combinations are unseen, flagged and kept
+// nominal. With the legs' tolerance as a prior they are solved all the same, still
+// flagged (from_prior), to the least-error device: one that still fits the readings and
+// has no larger leg errors than the device itself (the prior's objective at the truth).
+TEST(Identification, TheLegsToleranceHoldsWhatTheDataCannotSee) {
+  const double tolerance = 0.04 * kDegToRad;
+  const AsBuiltErrors truth = DrawAsBuiltErrors({.angle_std_rad = tolerance}, 5);
+  const AsBuiltDevice device(Nominal(), truth);
+  const BenchData data = Simulate(device, SomeOffsets(), 150, 3, 0.0);
+  std::vector<std::string> asked = kOffsets;
+  for (const char* leg : {"B", "C"}) {
+    for (const LegErrorAngle& angle : kLegErrorAngles) asked.push_back(std::string(leg) + "." + angle.name);
+  }
+  asked.insert(asked.end(), {"A.gamma", "A.zeta"});
+  const IdentificationResult nominal_gauge =
+      Identify(Nominal(), data, {.parameters = asked, .reading_std_rad = FiveSensors()});
+  const IdentificationResult held = Identify(
+      Nominal(), data,
+      {.parameters = asked, .reading_std_rad = FiveSensors(), .leg_error_prior_std_rad = tolerance});
+  ASSERT_EQ(nominal_gauge.status, SolveStatus::kOk) << nominal_gauge.message;
+  ASSERT_EQ(held.status, SolveStatus::kOk) << held.message;
+  int unseen = 0;
+  for (std::size_t i = 0; i < asked.size(); ++i) {
+    const IdentifiedParameter& a = nominal_gauge.parameters[i];
+    const IdentifiedParameter& b = held.parameters[i];
+    EXPECT_EQ(a.observable, b.observable) << a.name;
+    EXPECT_FALSE(a.from_prior) << a.name;
+    if (a.observable) continue;
+    ++unseen;
+    EXPECT_EQ(a.value, 0.0) << a.name;
+    EXPECT_TRUE(b.from_prior) << b.name;
+    EXPECT_TRUE(std::isfinite(b.std) && b.std <= 1.001 * tolerance) << b.name << " " << b.std;
+  }
+  EXPECT_EQ(unseen, 4);
+  EXPECT_LT(held.rms_weighted_residual, 0.2);  // noise-free readings, still fitted
+  const auto leg_norm = [](const AsBuiltErrors& e) {
+    double sum = 0.0;
+    for (Leg leg : {Leg::kA, Leg::kB, Leg::kC}) {
+      for (const LegErrorAngle& angle : kLegErrorAngles) sum += std::pow(e[leg].*angle.field, 2);
+    }
+    return std::sqrt(sum);
+  };
+  EXPECT_LE(leg_norm(held.errors), leg_norm(truth) * (1.0 + 1e-6));
+  RecordProperty("rms_weighted_residual", testing::Scientific(held.rms_weighted_residual));
+}
+
 TEST(Identification, BadDataIsRefusedWithAMessage) {
   const AsBuiltDevice device = AsBuiltDevice::Nominal(Nominal());
   BenchData data = Simulate(device, SomeOffsets(), 2, 4, 0.0);  // 10 readings, 11 unknowns
@@ -191,6 +238,14 @@ TEST(Identification, BadDataIsRefusedWithAMessage) {
   data.jig_std_rad = 1e-4;
   r = Identify(Nominal(), data, options);
   EXPECT_NE(r.message.find("one jig pose per pose"), std::string::npos) << r.message;
+  data.jig_poses.clear();
+  for (double tolerance : {-1e-3, double(NAN)}) {
+    r = Identify(Nominal(), data,
+                 {.parameters = kOffsets, .reading_std_rad = FiveSensors(),
+                  .leg_error_prior_std_rad = tolerance});
+    EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
+    EXPECT_NE(r.message.find("tolerance must be a finite angle"), std::string::npos) << r.message;
+  }
 }
 
 }  // namespace

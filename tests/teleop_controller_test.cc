@@ -99,8 +99,8 @@ class TeleopTicks : public testing::MujocoTest {
                                 Eigen::Matrix3d::Identity()));
   }
   TeleopController Make(const TeleopOptions& options) {
-    return TeleopController(kin::MasterGeometry::Default(), model_.get(), data_.get(), &readings_,
-                            1000.0, options);
+    static const kin::AsBuiltDevice nominal = kin::AsBuiltDevice::Nominal(kin::MasterGeometry::Default());
+    return TeleopController(nominal, model_.get(), data_.get(), &readings_, 1000.0, options);
   }
   // One tick of `controller` at time t with the master's platform at R (readings refreshed).
   const TeleopTick& TickAt(TeleopController& controller, double t, const Eigen::Matrix3d& R,

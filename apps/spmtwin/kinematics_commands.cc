@@ -59,7 +59,16 @@ int RunFkm(const FkmCommandOptions& options) {
   kin::FkmSolverOptions solver_options;
   solver_options.tracking = options.track;
   solver_options.serial_leg = options.leg == "C" ? kin::Leg::kC : kin::Leg::kB;
-  kin::FkmSolver solver(geometry, method, solver_options);
+  // ... and its legs' errors make the device the readings are read through.
+  const kin::AsBuiltDevice model = [&] {
+    try {
+      return kin::AsBuiltDevice(geometry, identified.leg_errors);
+    } catch (const kin::GeometryError& error) {
+      throw io::InputError(fmt::format("{}: identified: leg_errors_rad: {}", options.geometry,
+                                       error.what()));
+    }
+  }();
+  kin::FkmSolver solver(model, method, solver_options);
   InputStream input(options.in);
   io::CsvReader reader(input.stream(), input.name());
   const int id_column = reader.Column("id");
@@ -117,6 +126,7 @@ int RunFkm(const FkmCommandOptions& options) {
 struct CalibrateCommandOptions {
   std::string in, out, geometry, parameters;
   double jig_std_deg = 0.0;
+  double leg_tolerance_deg = 0.0;
 };
 
 // `spmtwin calibrate`: bench readings (the fkm input's columns; qw,qx,qy,qz per row for a
@@ -174,6 +184,7 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
     std::stringstream names(options.parameters);
     for (std::string name; std::getline(names, name, ',');) id.parameters.push_back(name);
   }
+  id.leg_error_prior_std_rad = options.leg_tolerance_deg * kin::kDegToRad;
   const kin::IdentificationResult result = kin::Identify(geometry, data, id);
   if (result.status != SolveStatus::kOk) {
     std::string message = result.message;
@@ -190,6 +201,11 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   for (const kin::IdentifiedParameter& p : result.parameters) {
     if (p.observable) {
       fmt::print(stderr, "spmtwin calibrate: {:<11} {:+.6e} rad  (std {:.2e} rad)\n", p.name, p.value, p.std);
+    } else if (p.from_prior) {
+      fmt::print(stderr,
+                 "spmtwin calibrate: {:<11} {:+.6e} rad  (std {:.2e} rad) unobservable from "
+                 "these data: held by the legs' tolerance\n",
+                 p.name, p.value, p.std);
     } else {
       fmt::print(stderr, "spmtwin calibrate: {:<11} unobservable from these data: kept nominal\n", p.name);
     }
@@ -300,7 +316,9 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
                 "(rad^2, the rotation vector in the base frame)");
   fkm->add_option("--geometry", fkm_options->geometry,
                   "Master geometry YAML (default: the device of docs/CONVENTIONS.md, as in "
-                  "models/master_default.yaml)");
+                  "models/master_default.yaml); an identified one (spmtwin calibrate) also "
+                  "takes its offsets and harmonics off the readings and reads them through "
+                  "its legs' errors");
   fkm->add_option("--in", fkm_options->in, "Input CSV (default: standard input)");
   fkm->add_option("--out", fkm_options->out, "Output CSV (default: standard output)");
   fkm->callback(
@@ -317,8 +335,10 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
       "fixture procedure (each row's jig pose, --jig-std-deg its accuracy). Readings are\n"
       "weighted by the realistic sensors' std. Output: an identified-geometry YAML (the\n"
       "geometry file's keys plus `identified`: offsets, leg errors, each parameter's std,\n"
-      "their correlations), which --geometry takes; parameters the data cannot separate are\n"
-      "reported unobservable and kept nominal. Exit 2 for a malformed file, a NaN reading,\n"
+      "their correlations), which --geometry takes (spmtwin fkm then reads the joints through\n"
+      "the identified legs); parameters the data cannot separate are reported unobservable\n"
+      "and kept nominal (or, with --leg-tolerance-deg, held by the tolerance). Exit 2 for a\n"
+      "malformed file, a NaN reading,\n"
       "too few poses or an unknown parameter.");
   calibrate->add_option("--in", calibrate_options->in, "Bench CSV (default: standard input)");
   calibrate->add_option("--out", calibrate_options->out,
@@ -334,6 +354,12 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
   calibrate->add_option("--jig-std-deg", calibrate_options->jig_std_deg,
                         "The jig's accuracy per axis (deg), for a file with jig poses")
       ->check(CLI::PositiveNumber);
+  calibrate->add_option("--leg-tolerance-deg", calibrate_options->leg_tolerance_deg,
+                        "The legs' manufacturing tolerance (deg, one std of every leg angle): a "
+                        "prior on the leg errors asked, so that what the data cannot see (the "
+                        "frames' gauge) takes the least-error device (default 0: none; the "
+                        "parameters found dependent are kept nominal)")
+      ->check(CLI::Range(0.0, 1.0));
   calibrate->callback([calibrate_options, &exit_code] {
     exit_code = Guarded([&] { return RunCalibrate(*calibrate_options); });
   });

@@ -16,7 +16,7 @@ std::unique_ptr<Controller> CreateFkmMonitor(const ControllerContext& context) {
   FkmMonitorOptions options =
       ParseFkmMonitorParams(*context.params, context.joint_reading_std_rad);
   options.log_solve_time = context.log_wall_clock;
-  return std::make_unique<FkmMonitor>(*context.geometry, context.model, context.joint_readings,
+  return std::make_unique<FkmMonitor>(*context.master_model, context.model, context.joint_readings,
                                       options);
 }
 
@@ -84,7 +84,7 @@ FkmMonitorOptions ParseFkmMonitorParams(ControllerParams& params,
   return options;
 }
 
-FkmMonitor::FkmMonitor(const kin::MasterGeometry& geometry, const mjModel* model,
+FkmMonitor::FkmMonitor(const kin::AsBuiltDevice& master_model, const mjModel* model,
                        const kin::MasterJointAngles* joint_readings, FkmMonitorOptions options)
     : binding_(model),
       joint_readings_(joint_readings),
@@ -95,7 +95,7 @@ FkmMonitor::FkmMonitor(const kin::MasterGeometry& geometry, const mjModel* model
   solver_options.tracking = options_.classic_tracking;
   solver_options.fused = options_.fused;
   for (kin::FkmMethod method : options_.methods) {
-    solvers_.emplace_back(geometry, method, solver_options);
+    solvers_.emplace_back(master_model, method, solver_options);
     const std::string m(kin::MethodName(method));
     columns_.push_back({m + "_status", m + "_qw", m + "_qx", m + "_qy", m + "_qz", m + "_phi_rad",
                         m + "_error_rad", m + "_solve_ns"});

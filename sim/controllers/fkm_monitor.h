@@ -67,8 +67,9 @@ struct FkmSample {
 class FkmMonitor : public Controller {
  public:
   // Runs options.methods (in this order) on `*joint_readings`, which the caller updates
-  // before every tick; the ground truth comes from `model`'s platform sensor.
-  FkmMonitor(const kin::MasterGeometry& geometry, const mjModel* model,
+  // before every tick, read through `master_model` (kept by reference); the ground truth
+  // comes from `model`'s platform sensor.
+  FkmMonitor(const kin::AsBuiltDevice& master_model, const mjModel* model,
              const kin::MasterJointAngles* joint_readings, FkmMonitorOptions options);
 
   void Update(const ControlTick& tick, ActuatorCommands& commands) override;

@@ -55,7 +55,7 @@ std::unique_ptr<Controller> CreateTeleop(const ControllerContext& context) {
                                                  " (regenerate it: spmtwin model teleop)");
     }
   }
-  return std::make_unique<TeleopController>(*context.geometry, context.model, context.data,
+  return std::make_unique<TeleopController>(*context.master_model, context.model, context.data,
                                             context.joint_readings, context.control_rate_hz,
                                             options, context.slave_forces);
 }
@@ -171,7 +171,7 @@ TeleopOptions ParseTeleopParams(ControllerParams& p, double duration_s) {
   return o;
 }
 
-TeleopController::TeleopController(const kin::MasterGeometry& master, const mjModel* model,
+TeleopController::TeleopController(const kin::AsBuiltDevice& master_model, const mjModel* model,
                                    mjData* data, const kin::MasterJointAngles* joint_readings,
                                    double control_rate_hz, TeleopOptions options,
                                    const SlaveForceReadings* slave_forces)
@@ -179,9 +179,9 @@ TeleopController::TeleopController(const kin::MasterGeometry& master, const mjMo
       slave_binding_(model),
       joint_readings_(joint_readings),
       options_(std::move(options)),
-      forward_model_(master, options_.method),
+      forward_model_(master_model, options_.method),
       mapping_(options_.mapping),
-      geometry_(master),
+      geometry_(master_model.nominal()),
       control_period_s_(1.0 / control_rate_hz),
       to_slave_(options_.haptics.delay_s),
       to_master_(options_.haptics.delay_s),

@@ -165,7 +165,8 @@ class TeleopController : public Controller {
   // part of either robot.
   // With force feedback the model needs the master's motors (and `slave_forces`, the
   // readings of the slave's force sensing); throws MujocoError naming what is missing.
-  TeleopController(const kin::MasterGeometry& master, const mjModel* model, mjData* data,
+  // The master's forward model reads the joints through `master_model` (kept by reference).
+  TeleopController(const kin::AsBuiltDevice& master_model, const mjModel* model, mjData* data,
                    const kin::MasterJointAngles* joint_readings, double control_rate_hz,
                    TeleopOptions options, const SlaveForceReadings* slave_forces = nullptr);
 

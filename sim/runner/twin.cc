@@ -128,7 +128,7 @@ void SetTissue(const io::Scenario& scenario, mjModel* model) {
 }  // namespace
 
 Twin::Twin(const io::Scenario& scenario, ControllerRegistry& registry)
-    : device_(DeviceOf(scenario)) {
+    : device_(DeviceOf(scenario)), master_model_(kin::AsBuiltDevice::Nominal(scenario.geometry)) {
   const std::string& source = scenario.source;
   try {
     if (scenario.device.enabled) {
@@ -233,6 +233,13 @@ std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenari
                                        result.message));
     }
     stage->SetIdentification(result, scenario.identification.fixture ? "fixture" : "redundancy");
+    try {  // the identified leg errors: the device the controllers read the joints through
+      master_model_.emplace(scenario.geometry, result.errors);
+    } catch (const kin::GeometryError& error) {
+      throw io::InputError(fmt::format(
+          "{}: calibration.identification: the identified leg errors make no device: {}",
+          scenario.source, error.what()));
+    }
   }
   return stage;
 }
@@ -249,6 +256,7 @@ void Twin::AddController(const io::Scenario& scenario, const io::ControllerSpec&
   context.joint_readings = &sensors_->readings();
   context.slave_forces = slave_forces_ ? &slave_forces_->readings() : nullptr;
   context.joint_reading_std_rad = scenario.sensors_enabled ? &reading_std_rad_ : nullptr;
+  context.master_model = &*master_model_;
   context.control_rate_hz = scenario.control_rate_hz;
   context.duration_s = scenario.duration_s;
   context.log_wall_clock = scenario.log_solve_time;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,7 +54,10 @@ class Twin {
                      ControllerRegistry& registry);
 
   kin::MasterJointArray reading_std_rad_{};  // the sensors' random error, for controllers
-  kin::AsBuiltDevice device_;  // the device simulated (the solvers assume its nominal geometry)
+  kin::AsBuiltDevice device_;  // the device simulated
+  // The device the controllers read the joints through: the nominal one, or with the leg
+  // errors the scenario's identification found.
+  std::optional<kin::AsBuiltDevice> master_model_;
   ModelPtr model_;
   DataPtr data_;
   std::unique_ptr<MasterBinding> master_;

@@ -18,6 +18,7 @@ IdentificationResult IdentifyOnBench(MasterSensorModel& sensors, const AsBuiltDe
       options.parameters.push_back(std::string("offset_") + kMasterJointColumns[Index(joint)]);
   }
   if (!procedure.parameters.empty()) options.parameters = procedure.parameters;
+  options.leg_error_prior_std_rad = procedure.leg_error_prior_std_rad;
   std::mt19937_64 rng(0x9e3779b97f4a7c15ULL ^ seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   int max_delay = 0;

@@ -24,6 +24,7 @@ struct BenchProcedure {
   double jig_std_rad = 0.0;    // b: the jig's accuracy per axis
   Workspace workspace;         // where the poses are drawn (the free platform's)
   std::vector<std::string> parameters;  // default: the sensed joints' zero offsets
+  double leg_error_prior_std_rad = 0.0;  // the legs' tolerance (IdentificationOptions)
   // The sensed joints the identification uses (their std from the sensors' ReadingStd).
   std::vector<MasterJoint> joints{MasterJoint::k1A, MasterJoint::k1B, MasterJoint::k2B,
                                   MasterJoint::k3B, MasterJoint::k1C};

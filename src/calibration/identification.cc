@@ -72,9 +72,17 @@ class ReducedProblem {
     seeded_.assign(data.readings.size(), false);
   }
 
-  int residual_count() const {
+  // The readings' (and jig's) residuals, then one prior residual per leg-error parameter
+  // when the options give the tolerance.
+  int data_residual_count() const {
     const int per_pose = static_cast<int>(used_.size()) + (data_.jig_poses.empty() ? 0 : 3);
     return per_pose * static_cast<int>(data_.readings.size());
+  }
+  int residual_count() const { return data_residual_count() + prior_count(); }
+  int prior_count() const {
+    if (!(options_.leg_error_prior_std_rad > 0.0)) return 0;
+    return static_cast<int>(std::count_if(parameters_.begin(), parameters_.end(),
+                                          [](const ParameterRef& p) { return p.field != nullptr; }));
   }
   int parameter_count() const { return static_cast<int>(parameters_.size()); }
   const std::vector<Eigen::Matrix3d>& poses() const { return poses_; }
@@ -123,6 +131,12 @@ class ReducedProblem {
       if (!data_.jig_poses.empty()) {
         const Eigen::Vector3d e = RotationVectorBetween(poses_[i], data_.jig_poses[i]);
         for (int a = 0; a < 3; ++a) f(row++) = e(a) / data_.jig_std_rad;
+      }
+    }
+    if (prior_count() > 0) {
+      for (int k = 0; k < parameter_count(); ++k) {
+        if (parameters_[static_cast<std::size_t>(k)].field != nullptr)
+          f(row++) = x(k) / options_.leg_error_prior_std_rad;
       }
     }
     return true;
@@ -282,6 +296,8 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
     asked.push_back(*it);
   }
   if (asked.empty()) return fail(SolveStatus::kInvalidInput, "no parameter to identify");
+  if (!std::isfinite(options.leg_error_prior_std_rad) || options.leg_error_prior_std_rad < 0.0)
+    return fail(SolveStatus::kInvalidInput, "the legs' tolerance must be a finite angle >= 0");
   // The data, checked.
   ReducedProblem full(nominal, data, options, asked);
   const std::size_t b = Index(J::k1B);
@@ -305,7 +321,7 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
     }
   }
   result.poses = static_cast<int>(data.readings.size());
-  result.residuals = full.residual_count();
+  result.residuals = full.data_residual_count();
   const int unknowns = 3 * result.poses + static_cast<int>(asked.size());
   if (result.residuals < unknowns) {
     return fail(SolveStatus::kInvalidInput,
@@ -327,11 +343,12 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
   if (!Jacobian(full, x0, jacobian))
     return fail(SolveStatus::kInvalidInput, "the Jacobian cannot be computed at the nominal device");
   std::vector<Eigen::VectorXd> basis;
-  std::vector<ParameterRef> observable;
-  std::vector<bool> is_observable;
-  const double largest_column = jacobian.colwise().norm().maxCoeff();
+  std::vector<ParameterRef> to_solve;  // observable, or held by the prior
+  std::vector<bool> is_observable, solved;
+  const Eigen::Index data_rows = full.data_residual_count();
+  const double largest_column = jacobian.topRows(data_rows).colwise().norm().maxCoeff();
   for (int k = 0; k < jacobian.cols(); ++k) {
-    Eigen::VectorXd column = jacobian.col(k);
+    Eigen::VectorXd column = jacobian.col(k).head(data_rows);
     const double norm = column.norm();
     // A column at the level of the finite differences' noise moves no residual at all.
     bool keep = norm > options.observability_tolerance * largest_column;
@@ -344,16 +361,18 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
 
     }
     is_observable.push_back(keep);
-    if (keep) {
-      basis.push_back(column.normalized());
-      observable.push_back(asked[static_cast<std::size_t>(k)]);
-    }
+    if (keep) basis.push_back(column.normalized());
+    // With the tolerance's prior, a leg error the data cannot see is solved all the same:
+    // the prior holds it (and the gauge it shares with others) to the least-error device.
+    const bool held_by_prior = full.prior_count() > 0 && asked[static_cast<std::size_t>(k)].field != nullptr;
+    solved.push_back(keep || held_by_prior);
+    if (solved.back()) to_solve.push_back(asked[static_cast<std::size_t>(k)]);
   }
 
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(observable.size()));
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(to_solve.size()));
   Eigen::MatrixXd covariance;
-  if (!observable.empty()) {
-    ReducedProblem problem(nominal, data, options, observable);
+  if (!to_solve.empty()) {
+    ReducedProblem problem(nominal, data, options, to_solve);
     LmFunctor functor{&problem, &result.evaluations};
     Eigen::LevenbergMarquardt<LmFunctor> lm(functor);
     lm.parameters.ftol = 1e-15;
@@ -374,9 +393,11 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
     if (!problem.Residuals(x, f) || !Jacobian(problem, x, jacobian))
       return fail(SolveStatus::kNoRealRoot, "the solution is no device");
     covariance = (jacobian.transpose() * jacobian).inverse();
-    const double dof = static_cast<double>(result.residuals - 3 * result.poses -
-                                           static_cast<int>(observable.size()));
-    result.rms_weighted_residual = dof > 0 ? std::sqrt(f.squaredNorm() / dof) : 0.0;
+    const auto seen = std::count(is_observable.begin(), is_observable.end(), true);
+    const double dof =
+        static_cast<double>(result.residuals - 3 * result.poses - static_cast<int>(seen));
+    result.rms_weighted_residual =
+        dof > 0 ? std::sqrt(f.head(full.data_residual_count()).squaredNorm() / dof) : 0.0;
     // Residuals larger than the sigmas say (errors they do not describe: harmonics, play)
     // widen the parameters' uncertainty by as much (the a-posteriori variance factor).
     if (result.rms_weighted_residual > 1.0)
@@ -389,7 +410,8 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
     IdentifiedParameter p;
     p.name = asked[i].name;
     p.observable = is_observable[i];
-    if (p.observable) {
+    p.from_prior = !p.observable && solved[i];
+    if (solved[i]) {
       p.value = x(k);
       p.std = std::sqrt(covariance(k, k));
       ++k;
@@ -398,7 +420,7 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
     }
     result.parameters.push_back(p);
   }
-  const Eigen::Index n = static_cast<Eigen::Index>(observable.size());
+  const Eigen::Index n = static_cast<Eigen::Index>(to_solve.size());
   result.correlation.resize(n, n);
   for (Eigen::Index r = 0; r < n; ++r) {
     for (Eigen::Index c = 0; c < n; ++c)

@@ -66,21 +66,30 @@ struct IdentificationOptions {
   // A parameter whose scaled Jacobian column keeps less than this fraction of its norm
   // outside the span of the parameters before it is unobservable.
   double observability_tolerance = 1e-6;
+  // The legs' manufacturing tolerance (rad, one std of every leg angle error; 0: none).
+  // With it each leg-error parameter has a prior N(0, tolerance^2): what the data cannot see
+  // (the frames' gauge: bench readings cannot tell a rotated handle from rotated axes) is
+  // the least-error device instead of the nominal value of whichever parameters came last,
+  // and what they see poorly is held within the tolerance. Parameters the data cannot see
+  // are still reported unobservable (from_prior: their value is the prior's).
+  double leg_error_prior_std_rad = 0.0;
   int max_evaluations = 4000;
 };
 
 struct IdentifiedParameter {
   std::string name;
-  bool observable = false;
-  double value = 0.0;  // rad (0, the nominal, when unobservable)
-  double std = 0.0;    // rad (infinite when unobservable)
+  bool observable = false;  // by the data
+  bool from_prior = false;  // unobservable, but solved under the tolerance's prior
+  double value = 0.0;  // rad (0, the nominal, when unobservable and not from the prior)
+  double std = 0.0;    // rad (infinite when unobservable and not from the prior)
 };
 
 struct IdentificationResult {
   SolveStatus status = SolveStatus::kInvalidInput;  // kOk, or why it failed (message)
   std::string message;
   std::vector<IdentifiedParameter> parameters;  // in the order asked
-  // Correlations of the observable parameters, in their order in `parameters`.
+  // Correlations of the parameters solved (observable or from the prior), in their order
+  // in `parameters`.
   Eigen::MatrixXd correlation;
   AsBuiltErrors errors;        // the identified leg errors (0 where not asked)
   JointCorrection correction;  // the offsets and harmonics (0 where not asked): off readings

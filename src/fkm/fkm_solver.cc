@@ -7,6 +7,7 @@
 #include "src/fkm/fused_fkm.h"
 #include "src/fkm/improved_fkm.h"
 #include "src/fkm/serial_fkm.h"
+#include "src/math/rotation.h"
 
 namespace spmtwin::kin {
 namespace {
@@ -16,6 +17,7 @@ using J = MasterJoint;
 // What the solver keeps between calls, for the methods that track.
 struct SolverState {
   const MasterGeometry& geometry;
+  const AsBuiltDevice* model;  // null: the nominal device
   const FkmSolverOptions& options;
   FkmResult& previous;
   const FkmResult& before_previous;
@@ -36,7 +38,8 @@ FkmResult SolveImproved(SolverState& s, const MasterJointAngles& q) {
 
 FkmResult SolveSerial(SolverState& s, const MasterJointAngles& q) {
   const Leg leg = s.options.serial_leg;
-  return SerialFkm(s.geometry, leg == Leg::kC ? q.leg_C : q.leg_B, leg);
+  return SerialFkm(s.model != nullptr ? s.model->leg(leg) : s.geometry,
+                   leg == Leg::kC ? q.leg_C : q.leg_B, leg);
 }
 
 FkmResult SolveFused(SolverState& s, const MasterJointAngles& q) {
@@ -48,8 +51,10 @@ FkmResult SolveFused(SolverState& s, const MasterJointAngles& q) {
     if (step.trace() > 1.0 + 2.0 * std::cos(s.options.fkm.tracking_max_step))
       seed.R_0E = step * s.previous.R_0E;
   }
-  const FusedFkmResult result = FusedFkm(s.geometry, q, s.options.tracking ? &seed : nullptr,
-                                         s.options.fkm, s.options.fused);
+  const FkmResult* tracked = s.options.tracking ? &seed : nullptr;
+  const FusedFkmResult result =
+      s.model != nullptr ? FusedFkm(*s.model, q, tracked, s.options.fkm, s.options.fused)
+                         : FusedFkm(s.geometry, q, tracked, s.options.fkm, s.options.fused);
   s.fell_back = s.options.tracking && result.fell_back;
   return result;
 }
@@ -61,12 +66,13 @@ struct MethodRow {
   std::array<MasterJoint, 5> inputs;  // the first `input_count`; serial: leg B's
   std::size_t input_count;
   FkmResult (*solve)(SolverState&, const MasterJointAngles&);
+  bool reads_model_by_shift;  // a closed form of the nominal device (FkmSolver's model ctor)
 };
 constexpr std::array<MethodRow, 4> kMethods = {{
-    {FkmMethod::kClassic, "classic", {J::k1A, J::k1B, J::k1C}, 3, SolveClassic},
-    {FkmMethod::kImproved, "improved", {J::k1A, J::k1B, J::k1C, J::k3B}, 4, SolveImproved},
-    {FkmMethod::kSerial, "serial", {J::k1B, J::k2B, J::k3B}, 3, SolveSerial},
-    {FkmMethod::kFused, "fused", {J::k1A, J::k1B, J::k2B, J::k3B, J::k1C}, 5, SolveFused},
+    {FkmMethod::kClassic, "classic", {J::k1A, J::k1B, J::k1C}, 3, SolveClassic, true},
+    {FkmMethod::kImproved, "improved", {J::k1A, J::k1B, J::k1C, J::k3B}, 4, SolveImproved, true},
+    {FkmMethod::kSerial, "serial", {J::k1B, J::k2B, J::k3B}, 3, SolveSerial, false},
+    {FkmMethod::kFused, "fused", {J::k1A, J::k1B, J::k2B, J::k3B, J::k1C}, 5, SolveFused, false},
 }};
 constexpr std::array<MasterJoint, 3> kSerialLegCInputs = {J::k1C, J::k2C, J::k3C};
 constexpr std::array<FkmMethod, kMethods.size()> kAllMethods = [] {
@@ -76,6 +82,28 @@ constexpr std::array<FkmMethod, kMethods.size()> kAllMethods = [] {
 }();
 
 const MethodRow& RowOf(FkmMethod method) { return kMethods[static_cast<std::size_t>(method)]; }
+
+// The closed forms' passes through a device model: until the answer moves less than this
+// (rad), at most this many.
+constexpr double kModelPassTolerance = 1e-12;
+constexpr int kMaxModelPasses = 12;
+
+// What the model's legs change in the readings of `inputs` at R: h_model(R) - h_nominal(R).
+bool ModelReadingShift(const AsBuiltDevice& model, const Eigen::Matrix3d& R_0E,
+                       std::span<const MasterJoint> inputs, MasterJointArray& shift) {
+  MasterJointArray used{};
+  for (MasterJoint joint : inputs) used[Index(joint)] = 1.0;
+  FusedMeasurement through_model, through_nominal;
+  if (!FusedMeasurementAtPerLeg(model.leg(Leg::kA), model.leg(Leg::kB), model.leg(Leg::kC), R_0E,
+                                used, through_model) ||
+      !FusedMeasurementAt(model.nominal(), R_0E, used, through_nominal))
+    return false;
+  for (MasterJoint joint : inputs) {
+    const std::size_t j = Index(joint);
+    shift[j] = WrapAngle(through_model.h[j] - through_nominal.h[j]);
+  }
+  return true;
+}
 
 static_assert(
     [] {
@@ -122,10 +150,38 @@ FkmSolver::FkmSolver(const MasterGeometry& geometry, FkmMethod method,
       previous_(FailedFkmResult(SolveStatus::kInvalidInput)),
       before_previous_(previous_) {}
 
+FkmSolver::FkmSolver(const AsBuiltDevice& model, FkmMethod method, const FkmSolverOptions& options)
+    : FkmSolver(model.nominal(), method, options) {
+  if (!model.is_nominal()) model_ = &model;
+}
+
 FkmResult FkmSolver::Solve(const MasterJointAngles& q) {
-  SolverState state{*geometry_, options_, previous_, before_previous_, fell_back_};
+  SolverState state{*geometry_, model_, options_, previous_, before_previous_, fell_back_};
   fell_back_ = false;
-  FkmResult result = RowOf(method_).solve(state, q);
+  const MethodRow& row = RowOf(method_);
+  FkmResult result = row.solve(state, q);
+  if (model_ != nullptr && row.reads_model_by_shift) {
+    const std::span<const MasterJoint> inputs = FkmInputs(method_, options_.serial_leg);
+    const bool fell_back = fell_back_;
+    for (int pass = 0; HasValue(result.status); ++pass) {
+      if (pass == kMaxModelPasses) {  // not converged: the model is too far from nominal here
+        result = FailedFkmResult(SolveStatus::kNoRealRoot);
+        break;
+      }
+      MasterJointArray shift{};
+      if (!ModelReadingShift(*model_, result.R_0E, inputs, shift)) {
+        result = FailedFkmResult(SolveStatus::kUnreachable);  // the model's legs cannot get there
+        break;
+      }
+      MasterJointArray shifted = ToArray(q);
+      for (MasterJoint joint : inputs) shifted[Index(joint)] -= shift[Index(joint)];
+      const Eigen::Matrix3d before = result.R_0E;
+      result = row.solve(state, FromArray(shifted));
+      if (HasValue(result.status) && RotationAngleBetween(before, result.R_0E) < kModelPassTolerance)
+        break;
+    }
+    fell_back_ = fell_back_ || fell_back;
+  }
   before_previous_ = previous_;
   previous_ = result;
   return previous_;

@@ -12,6 +12,7 @@
 #include "src/core/joint_angles.h"
 #include "src/fkm/fkm_result.h"
 #include "src/fkm/fused_fkm.h"
+#include "src/master/as_built.h"
 #include "src/master/master_geometry.h"
 
 namespace spmtwin::kin {
@@ -44,11 +45,21 @@ struct FkmSolverOptions {
   FusedFkmOptions fused{};
 };
 
-// Runs one method on successive joint readings. Keeps a pointer to `geometry`, which must
-// outlive the solver.
+// Runs one method on successive joint readings. Keeps a pointer to `geometry` (or `model`),
+// which must outlive the solver.
 class FkmSolver {
  public:
   FkmSolver(const MasterGeometry& geometry, FkmMethod method, const FkmSolverOptions& options = {});
+  // Reads the joints through a device model with one geometry per leg (an identified device:
+  // the nominal one with the leg errors calibration identified). Serial: leg k's own chain;
+  // fused: each leg's joints through its own geometry. Classic and improved, whose closed
+  // forms assume the nominal device: solved on it, then the readings moved by what the
+  // model's legs change at that answer, q - (h_model(R) - h_nominal(R)), and solved again,
+  // until the answer moves less than 1e-12 rad (the fixed point is the orientation whose
+  // readings through the model are q; each pass costs one more solve, ~3-5 for leg errors of
+  // 1e-3 rad; kNoRealRoot if 12 do not converge, kUnreachable if the model's legs cannot
+  // reach an answer).
+  FkmSolver(const AsBuiltDevice& model, FkmMethod method, const FkmSolverOptions& options = {});
 
   // The platform orientation from the joint readings (model angles, rad); only the method's
   // inputs (FkmInputs) are read. Never throws; failures are statuses with NaN values.
@@ -65,6 +76,7 @@ class FkmSolver {
 
  private:
   const MasterGeometry* geometry_;
+  const AsBuiltDevice* model_ = nullptr;  // null, or a device that is not the nominal one
   FkmMethod method_;
   FkmSolverOptions options_;
   FkmResult previous_, before_previous_;

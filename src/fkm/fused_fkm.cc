@@ -145,14 +145,14 @@ struct Solve {
 // of the order of the residuals, ~1e-4 with these sensors); after step d_k, from the last
 // two as if convergence were only linear, |d_k|^2 / |d_(k-1)| (an upper bound of the
 // quadratic |d_k|^3 / |d_(k-1)|^2).
-Solve GaussNewton(const MasterGeometry& geometry, const Readings& r, const Eigen::Matrix3d& R0,
+Solve GaussNewton(const LegGeometries& legs, const Readings& r, const Eigen::Matrix3d& R0,
                   const FusedFkmOptions& options) {
   Solve s;
   s.R = R0;
   Measurement at;
   double previous_step = 0.0;
   for (int it = 0; it < options.max_iterations; ++it) {
-    if (!MeasureAt(geometry, geometry, geometry, s.R, r.weight, at)) return s;
+    if (!MeasureAt(legs.A, legs.B, legs.C, s.R, r.weight, at)) return s;
     Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     for (int k = 0; k < r.count; ++k) {
@@ -240,6 +240,21 @@ bool FusedMeasurementAtPerLeg(const MasterGeometry& leg_A, const MasterGeometry&
 FusedFkmResult FusedFkm(const MasterGeometry& geometry, const MasterJointAngles& q,
                         const FkmResult* seed, const FkmOptions& fkm_options,
                         const FusedFkmOptions& options) {
+  return FusedFkm(LegGeometries{geometry, geometry, geometry, geometry}, q, seed, fkm_options,
+                  options);
+}
+
+FusedFkmResult FusedFkm(const AsBuiltDevice& model, const MasterJointAngles& q,
+                        const FkmResult* seed, const FkmOptions& fkm_options,
+                        const FusedFkmOptions& options) {
+  return FusedFkm(
+      LegGeometries{model.leg(Leg::kA), model.leg(Leg::kB), model.leg(Leg::kC), model.nominal()},
+      q, seed, fkm_options, options);
+}
+
+FusedFkmResult FusedFkm(const LegGeometries& legs, const MasterJointAngles& q,
+                        const FkmResult* seed, const FkmOptions& fkm_options,
+                        const FusedFkmOptions& options) {
   FusedFkmResult result;
   static_cast<FkmResult&>(result) = FailedFkmResult(SolveStatus::kInvalidInput);
   Readings readings;
@@ -274,19 +289,22 @@ FusedFkmResult FusedFkm(const MasterGeometry& geometry, const MasterJointAngles&
         const J first = leg == Leg::kB ? J::k1B : J::k1C;
         if (!LegFullyUsed(weight, first)) continue;
         const std::size_t i = Index(first);
-        const FkmResult serial = SerialFkm(
-            geometry, {readings.value[i], readings.value[i + 1], readings.value[i + 2]}, leg);
+        const FkmResult serial =
+            SerialFkm(leg == Leg::kB ? legs.B : legs.C,
+                      {readings.value[i], readings.value[i + 1], readings.value[i + 2]}, leg);
         if (!HasValue(serial.status)) return false;
         R0 = serial.R_0E;
         return true;
       }
       return false;
     }
-    // k == 2: the classic model on the base encoders
+    // k == 2: the classic model on the base encoders (the nominal device's: close enough to
+    // seed the model's fit)
     if (weight[Index(J::k1A)] <= 0.0 || weight[Index(J::k1B)] <= 0.0 ||
         weight[Index(J::k1C)] <= 0.0)
       return false;
-    const ClassicFkmResult classic = ClassicFkm(geometry, BaseAnglesOf(q), std::nullopt, fkm_options);
+    const ClassicFkmResult classic =
+        ClassicFkm(legs.nominal, BaseAnglesOf(q), std::nullopt, fkm_options);
     if (!HasValue(classic.status)) return false;
     R0 = classic.R_0E;
     return true;
@@ -295,7 +313,7 @@ FusedFkmResult FusedFkm(const MasterGeometry& geometry, const MasterJointAngles&
   Eigen::Matrix3d seed_R;
   for (int k = 0; k < 3; ++k) {
     if (!make_seed(k, seed_R)) continue;
-    const Solve s = GaussNewton(geometry, readings, seed_R, options);
+    const Solve s = GaussNewton(legs, readings, seed_R, options);
     if (!s.converged) continue;
     bool fits = true;
     double largest = 0.0, chi_square = 0.0;

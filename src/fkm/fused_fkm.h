@@ -16,6 +16,7 @@
 
 #include "src/core/joint_angles.h"
 #include "src/fkm/fkm_result.h"
+#include "src/master/as_built.h"
 #include "src/master/master_geometry.h"
 
 namespace spmtwin::kin {
@@ -55,6 +56,23 @@ struct FusedFkmResult : FkmResult {
 // is the product of H^T W H's eigenvalues over the cube of their mean, det / (trace/3)^3
 // (1 isotropic, 0 singular); `residual` the largest |q_j - h_j(R)| (rad).
 FusedFkmResult FusedFkm(const MasterGeometry& geometry, const MasterJointAngles& q,
+                        const FkmResult* seed, const FkmOptions& fkm_options,
+                        const FusedFkmOptions& options);
+
+// The same through a device model with one geometry per leg (an identified device,
+// src/calibration/identification.h): each leg's joints from that leg's geometry, the
+// fallback's classic seed from the nominal one.
+FusedFkmResult FusedFkm(const AsBuiltDevice& model, const MasterJointAngles& q,
+                        const FkmResult* seed, const FkmOptions& fkm_options,
+                        const FusedFkmOptions& options);
+// Each leg's geometry (only that leg's part of each is read) and the nominal device's.
+struct LegGeometries {
+  const MasterGeometry& A;
+  const MasterGeometry& B;
+  const MasterGeometry& C;
+  const MasterGeometry& nominal;
+};
+FusedFkmResult FusedFkm(const LegGeometries& legs, const MasterJointAngles& q,
                         const FkmResult* seed, const FkmOptions& fkm_options,
                         const FusedFkmOptions& options);
 
