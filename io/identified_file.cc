@@ -40,6 +40,18 @@ IdentifiedCalibration LoadIdentifiedCalibration(const std::string& path) {
     }
     harmonics.Finish();
   }
+  if (identified.Has("joint_plays_rad")) {  // the play's full width between link and sensor
+    YamlMap plays = identified.Map("joint_plays_rad");
+    for (std::size_t j = 0; j < kin::kMasterJointCount; ++j) {
+      const std::string column = kin::kMasterJointColumns[j];
+      if (!plays.Has(column)) continue;
+      double& play = calibration.correction.backlash_rad[j];
+      play = plays.Number(column);
+      if (!(play >= 0.0) || play > 0.1)
+        plays.Fail(column, "a play must be in [0, 0.1] rad");
+    }
+    plays.Finish();
+  }
   if (identified.Has("leg_errors_rad")) {
     YamlMap legs = identified.Map("leg_errors_rad");
     for (const char* leg_name : {"A", "B", "C"}) {
@@ -93,6 +105,15 @@ std::string IdentifiedGeometryYaml(const kin::MasterGeometryParams& p,
     any_harmonic = true;
   }
   if (!any_harmonic) y += "    {}\n";
+  y += "  joint_plays_rad:     # the play between link and sensor, full width (read in the\n"
+       "                       # direction the readings last moved)\n";
+  bool any_play = false;
+  for (std::size_t j = 0; j < kin::kMasterJointCount; ++j) {
+    if (r.correction.backlash_rad[j] == 0.0) continue;
+    y += fmt::format("    {}: {}\n", kin::kMasterJointColumns[j], r.correction.backlash_rad[j]);
+    any_play = true;
+  }
+  if (!any_play) y += "    {}\n";
   y += "  leg_errors_rad:      # added to the nominal parameters of that leg\n";
   bool any_leg = false;
   for (const char* leg : {"A", "B", "C"}) {

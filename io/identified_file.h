@@ -1,8 +1,9 @@
 // An identified geometry (spmtwin calibrate's output): the geometry file's keys (the nominal
 // device) and an `identified` section with what the identification found: each sensed
-// joint's zero offset, the legs' angle errors, and the report (every parameter's value, std
-// and observability, their correlations, the fit). Every command that takes --geometry
-// reads it as a geometry file; `spmtwin fkm` also takes the offsets off its input readings.
+// joint's zero offset, encoder harmonic and play, the legs' angle errors, and the report
+// (every parameter's value, std and observability, their correlations, the fit). Every
+// command that takes --geometry reads it as a geometry file; `spmtwin fkm` also corrects its
+// input readings with it and reads them through the identified legs.
 #pragma once
 
 #include <string>
@@ -16,7 +17,7 @@ namespace spmtwin::io {
 
 struct IdentifiedCalibration {
   bool present = false;             // the file has an `identified` section
-  kin::JointCorrection correction;  // offsets and encoder harmonics (AngleOf: the angle read)
+  kin::JointCorrection correction;  // offsets, encoder harmonics, plays (kin::ReadingCorrector)
   kin::AsBuiltErrors leg_errors;
 };
 

@@ -84,20 +84,24 @@ calibration:
   reference: {{psi_deg: 0, theta_deg: 0, phi_deg: 0}}  # the platform blocked at home
   fixture_error_std_deg: {fixture_error_std_deg}  # fit
   samples: 200
-  # After the zeroing, a bench procedure can identify each sensed joint's zero offset, taken
-  # off every reading afterwards (README, "Calibration by identification";
+  # After the zeroing, a bench procedure can identify each sensed joint's zero offset (and
+  # more), taken off every reading afterwards (README, "Calibration by identification";
   # sweeps/calibration_table2.yaml runs the three side by side):
   identification:
     procedure: none              # none: the paper's one-pose calibration alone | redundancy | fixture
-    poses: 300                   # redundancy: poses the hand visits (the free platform: the pin set after)
+    poses: 1000                  # redundancy: poses the hand visits (the free platform: the pin set after)
     jig_poses: 40                # fixture: the jig's known poses
     jig_std_deg: 0.005           # fixture: the jig's accuracy per axis
     samples_per_pose: 10         # readings averaged at each pose
-    # each sensed joint's zero offset and its encoder's once-per-revolution harmonic
+    leg_tolerance_deg: {link_angle_std_deg}  # the prior on the leg errors: the tolerance they were built to (device.tolerances)
+    # each sensed joint's zero offset and its encoder's once-per-revolution harmonic, the
+    # elbow sensor's play, every leg angle error
     parameters: [offset_t1A, offset_t1B, offset_t2B, offset_t3B, offset_t1C,
                  harmonic_t1A.cos, harmonic_t1A.sin, harmonic_t1B.cos, harmonic_t1B.sin,
                  harmonic_t2B.cos, harmonic_t2B.sin, harmonic_t3B.cos, harmonic_t3B.sin,
-                 harmonic_t1C.cos, harmonic_t1C.sin]
+                 harmonic_t1C.cos, harmonic_t1C.sin, backlash_t2B,
+                 B.alpha, B.beta, B.gamma, B.beta1, B.eta, B.zeta,
+                 C.alpha, C.beta, C.gamma, C.beta1, C.eta, C.zeta, A.gamma, A.zeta]
 output: out/paper_table2
 """
 

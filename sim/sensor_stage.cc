@@ -9,11 +9,7 @@ namespace spmtwin::sim {
 void MasterSensorStage::Update(const ControlTick& tick, ActuatorCommands& /*commands*/) {
   const kin::MasterJointAngles truth = binding_.JointSensors(tick.data);
   readings_ = model_ ? model_->Read(truth) : truth;
-  if (identification_) {
-    kin::MasterJointArray q = kin::ToArray(readings_);
-    for (std::size_t j = 0; j < q.size(); ++j) q[j] = identification_->correction.AngleOf(j, q[j]);
-    readings_ = kin::FromArray(q);
-  }
+  if (corrector_) readings_ = kin::FromArray(corrector_->Correct(kin::ToArray(readings_)));
 }
 
 void MasterSensorStage::Summarize(SummaryWriter& summary) const {

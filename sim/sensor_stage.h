@@ -31,11 +31,14 @@ class MasterSensorStage : public Controller {
 
   // The readings of the last tick (model angles, rad).
   const kin::MasterJointAngles& readings() const { return readings_; }
-  // An identification's result: its offsets come off every reading from now on, and its
-  // parameters go to the summary (calibration_identification).
-  void SetIdentification(const kin::IdentificationResult& result, const std::string& procedure) {
+  // An identification's result: its correction comes off every reading from now on
+  // (kin::ReadingCorrector, each play's direction from readings of `reading_std_rad`), and
+  // its parameters go to the summary (calibration_identification).
+  void SetIdentification(const kin::IdentificationResult& result, const std::string& procedure,
+                         const kin::MasterJointArray& reading_std_rad) {
     identification_ = result;
     procedure_ = procedure;
+    corrector_.emplace(result.correction, reading_std_rad);
   }
 
  private:
@@ -44,6 +47,7 @@ class MasterSensorStage : public Controller {
   double fixture_error_rad_;
   kin::MasterJointAngles readings_;
   std::optional<kin::IdentificationResult> identification_;
+  std::optional<kin::ReadingCorrector> corrector_;
   std::string procedure_;
 };
 

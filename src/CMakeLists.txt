@@ -17,6 +17,7 @@ add_library(spmtwin_kin
   fkm/classic_fkm.cc
   fkm/fused_fkm.cc
   fkm/fkm_solver.cc
+  calibration/joint_correction.cc
   calibration/identification.cc
   calibration/bench_procedure.cc
   slave/slave_kinematics.cc

@@ -1,6 +1,7 @@
 // `spmtwin calibrate` end to end: bench readings of a device with known zero offsets give an
 // identified geometry with those offsets, which `spmtwin fkm --geometry` then takes off the
 // readings; the fixture procedure; and bad bench files refused with exit code 2 and the line.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -69,6 +70,63 @@ TEST(Calibrate, TheIdentifiedOffsetsComeOffTheReadingsInFkm) {
     EXPECT_NEAR(c.correction.offset_rad[kin::Index(joint)], Offsets()[kin::Index(joint)], 1e-9);
   }
   for (const char* method : {"serial", "classic", "fused"}) {
+    const testing::CommandRun fkm = testing::RunCommand(
+        kCli + " fkm --method " + method + " --geometry " + identified + " --in " + bench);
+    ASSERT_EQ(fkm.exit_code, 0) << fkm.err;
+    std::istringstream out(fkm.out);
+    io::CsvReader csv(out, "fkm output");
+    double worst = 0.0;
+    for (const Eigen::Matrix3d& R : truth) {
+      ASSERT_TRUE(csv.Next());
+      const Eigen::Quaterniond q(csv.Number(csv.Column("qw")), csv.Number(csv.Column("qx")),
+                                 csv.Number(csv.Column("qy")), csv.Number(csv.Column("qz")));
+      worst = std::max(worst, kin::RotationAngleBetween(q.toRotationMatrix(), R));
+    }
+    EXPECT_LE(worst, 1e-8) << method;
+  }
+}
+
+// A device as built (two leg errors) with play on t2B, on a jig: calibrate identifies the
+// offsets, the legs and the play, and spmtwin fkm, reading the rows in order (the play's
+// direction from their trend) through the identified legs, gives every method's pose back.
+TEST(Calibrate, IdentifiedLegsAndPlayAreReadBackByFkm) {
+  const fs::path dir = testing::FreshTestDir();
+  kin::AsBuiltErrors errors;
+  errors.B.alpha_rad = 0.0021;
+  errors.C.beta_rad = -0.0017;
+  const kin::AsBuiltDevice device(kin::MasterGeometry::Default(), errors);
+  constexpr double kPlay = 0.003;  // rad, full width
+  const std::size_t t2B = kin::Index(MasterJoint::k2B);
+  std::vector<Eigen::Matrix3d> truth = kin::SampleWorkspace(60, 23);
+  {
+    std::ofstream out(dir / "bench.csv");
+    out << "t1A,t1B,t2B,t3B,t1C,qw,qx,qy,qz\n";
+    double shaft = NAN;
+    for (const Eigen::Matrix3d& R : truth) {
+      kin::MasterJointArray q = kin::ToArray(*kin::DeviceReadings(device, Offsets(), R));
+      // The sensor's shaft follows the link only when pushed (it starts mid-play).
+      const double link = q[t2B];
+      shaft = std::isfinite(shaft) ? std::clamp(shaft, link - kPlay / 2, link + kPlay / 2) : link;
+      q[t2B] = shaft;
+      const Eigen::Quaterniond quat(R);
+      out << fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
+                         q[kin::Index(MasterJoint::k1A)], q[kin::Index(MasterJoint::k1B)], q[t2B],
+                         q[kin::Index(MasterJoint::k3B)], q[kin::Index(MasterJoint::k1C)], quat.w(),
+                         quat.x(), quat.y(), quat.z());
+    }
+  }
+  const std::string bench = (dir / "bench.csv").string();
+  const std::string identified = (dir / "identified.yaml").string();
+  const testing::CommandRun run = testing::RunCommand(
+      kCli + " calibrate --in " + bench + " --out " + identified + " --jig-std-deg 1e-6" +
+      " --parameters offset_t1A,offset_t1B,offset_t2B,offset_t3B,offset_t1C,backlash_t2B,"
+      "B.alpha,C.beta");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const io::IdentifiedCalibration c = io::LoadIdentifiedCalibration(identified);
+  EXPECT_NEAR(c.correction.backlash_rad[t2B], kPlay, 1e-9);
+  EXPECT_NEAR(c.leg_errors.B.alpha_rad, errors.B.alpha_rad, 1e-9);
+  EXPECT_NEAR(c.leg_errors.C.beta_rad, errors.C.beta_rad, 1e-9);
+  for (const char* method : {"serial", "classic", "improved", "fused"}) {
     const testing::CommandRun fkm = testing::RunCommand(
         kCli + " fkm --method " + method + " --geometry " + identified + " --in " + bench);
     ASSERT_EQ(fkm.exit_code, 0) << fkm.err;

@@ -2,6 +2,7 @@
 // simulated bench data of both procedures; with noise, the recovered offsets within 3
 // reported sigmas in >= 95 % of 100 seeded trials; a parameter unobservable on purpose
 // flagged, not invented; bad data refused with a message.
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -118,8 +119,40 @@ TEST(Identification, RecoversAnEncodersHarmonicAndTheCorrectionInvertsIt) {
     EXPECT_NEAR(r.correction.offset_rad[Index(joint)], truth.offset_rad[Index(joint)], 1e-9);
   for (double angle : {-3.0, -1.0, 0.0, 0.5, 2.9}) {
     const std::size_t j = Index(J::k2B);
-    EXPECT_NEAR(r.correction.AngleOf(j, truth.ReadingOf(j, angle)), angle, 1e-9);
+    EXPECT_NEAR(r.correction.ShaftOf(j, truth.ReadingOf(j, angle)), angle, 1e-9);
   }
+}
+
+// The play on t2B from redundancy data alone: the poses' order gives each one's direction
+// of push (the shaft lags the link by half the play), the width comes out with the offsets.
+TEST(Identification, RecoversAPlayFromTheOrderOfThePoses) {
+  const AsBuiltDevice device = AsBuiltDevice::Nominal(Nominal());
+  const MasterJointArray offsets = SomeOffsets();
+  constexpr double kPlay = 0.0028;
+  const std::size_t t2B = Index(J::k2B);
+  BenchData data;
+  double shaft = NAN;
+  for (const Eigen::Matrix3d& R : SampleWorkspace(50, 12)) {
+    MasterJointArray q = ToArray(*DeviceReadings(device, offsets, R));
+    const double link = q[t2B];  // its reading, were there no play
+    shaft = std::isfinite(shaft) ? std::clamp(shaft, link - kPlay / 2, link + kPlay / 2) : link;
+    q[t2B] = shaft;
+    data.readings.push_back(FromArray(q));
+  }
+  std::vector<std::string> asked = kOffsets;
+  asked.push_back("backlash_t2B");
+  const IdentificationResult r =
+      Identify(Nominal(), data, {.parameters = asked, .reading_std_rad = FiveSensors()});
+  ASSERT_EQ(r.status, SolveStatus::kOk) << r.message;
+  EXPECT_NEAR(r.correction.backlash_rad[t2B], kPlay, 1e-9);
+  for (J joint : {J::k1A, J::k1B, J::k2B, J::k3B, J::k1C})
+    EXPECT_NEAR(r.correction.offset_rad[Index(joint)], offsets[Index(joint)], 1e-9) << Index(joint);
+  // With the play the model fits the noise-free readings; without it, not within the noise.
+  EXPECT_LT(r.rms_weighted_residual, 1e-6);
+  const IdentificationResult without =
+      Identify(Nominal(), data, {.parameters = kOffsets, .reading_std_rad = FiveSensors()});
+  ASSERT_EQ(without.status, SolveStatus::kOk) << without.message;
+  EXPECT_GT(without.rms_weighted_residual, 1.0);
 }
 
 TEST(Identification, WithNoiseTheOffsetsLieWithinThreeReportedSigmas) {

@@ -69,6 +69,13 @@ int RunFkm(const FkmCommandOptions& options) {
     }
   }();
   kin::FkmSolver solver(model, method, solver_options);
+  // The rows are a time series: a play's direction is read from their order (the realistic
+  // sensors' reading std sets its threshold).
+  const kin::MasterSensorSpec realistic = kin::RealisticMasterSensors(1);
+  kin::MasterJointArray reading_std_rad{};
+  for (std::size_t j = 0; j < kin::kMasterJointCount; ++j)
+    reading_std_rad[j] = kin::ReadingStd(realistic.joints[j]);
+  kin::ReadingCorrector corrector(identified.correction, reading_std_rad);
   InputStream input(options.in);
   io::CsvReader reader(input.stream(), input.name());
   const int id_column = reader.Column("id");
@@ -100,11 +107,9 @@ int RunFkm(const FkmCommandOptions& options) {
       if (io::StopRequested())
         throw Interruption(fmt::format("at line {} of {}", reader.line(), input.name()));
       kin::MasterJointArray q{};
-      for (std::size_t i = 0; i < inputs.size(); ++i) {
-        const std::size_t j = kin::Index(inputs[i]);
-        q[j] = identified.correction.AngleOf(j, reader.Number(columns[i]));
-      }
-      const FkmResult result = solver.Solve(kin::FromArray(q));
+      for (std::size_t i = 0; i < inputs.size(); ++i)
+        q[kin::Index(inputs[i])] = reader.Number(columns[i]);
+      const FkmResult result = solver.Solve(kin::FromArray(corrector.Correct(q)));
       if (id_column >= 0) csv.Text(reader.Text(id_column));
       WritePose(csv, result.status, result.R_0E);
       csv.Integer(result.roots);

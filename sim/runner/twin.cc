@@ -232,7 +232,8 @@ std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenari
       throw io::InputError(fmt::format("{}: calibration.identification: {}", scenario.source,
                                        result.message));
     }
-    stage->SetIdentification(result, scenario.identification.fixture ? "fixture" : "redundancy");
+    stage->SetIdentification(result, scenario.identification.fixture ? "fixture" : "redundancy",
+                             reading_std_rad_);
     try {  // the identified leg errors: the device the controllers read the joints through
       master_model_.emplace(scenario.geometry, result.errors);
     } catch (const kin::GeometryError& error) {

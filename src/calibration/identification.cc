@@ -1,6 +1,7 @@
 #include "src/calibration/identification.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -24,6 +25,7 @@ struct ParameterRef {
   std::string name;
   int offset_joint = -1;              // a zero offset: the joint's index
   int harmonic_joint = -1;            // a harmonic coefficient: the joint's index
+  int backlash_joint = -1;            // a play's width: the joint's index
   bool sine = false;                  //   its sin (else cos) coefficient
   Leg leg = Leg::kB;                  // else a leg's angle error
   double LegErrors::*field = nullptr;
@@ -42,6 +44,11 @@ std::vector<ParameterRef> AllParameters() {
     s.sine = true;
     all.push_back(c);
     all.push_back(s);
+  }
+  for (J joint : {J::k1A, J::k1B, J::k2B, J::k3B, J::k1C, J::k2C, J::k3C}) {
+    ParameterRef play{std::string("backlash_") + kMasterJointColumns[Index(joint)]};
+    play.backlash_joint = static_cast<int>(Index(joint));
+    all.push_back(play);
   }
   for (Leg leg : {Leg::kB, Leg::kC}) {
     for (const LegErrorAngle& angle : kLegErrorAngles) {
@@ -70,6 +77,13 @@ class ReducedProblem {
     }
     poses_.assign(data.readings.size(), Eigen::Matrix3d::Identity());
     seeded_.assign(data.readings.size(), false);
+    // Each pose's direction of push through each joint's play, from the readings' order.
+    directions_.resize(data.readings.size());
+    for (std::size_t j : used_) {
+      PlayDirection direction(PlayThreshold(options.reading_std_rad[j]));
+      for (std::size_t i = 0; i < data.readings.size(); ++i)
+        directions_[i][j] = direction.Update(ToArray(data.readings[i])[j]);
+    }
   }
 
   // The readings' (and jig's) residuals, then one prior residual per leg-error parameter
@@ -97,6 +111,8 @@ class ReducedProblem {
       const ParameterRef& p = parameters_[static_cast<std::size_t>(k)];
       if (p.offset_joint >= 0) {
         correction.offset_rad[static_cast<std::size_t>(p.offset_joint)] = x(k);
+      } else if (p.backlash_joint >= 0) {
+        correction.backlash_rad[static_cast<std::size_t>(p.backlash_joint)] = x(k);
       } else if (p.harmonic_joint >= 0) {
         (p.sine ? correction.harmonic_sin_rad
                 : correction.harmonic_cos_rad)[static_cast<std::size_t>(p.harmonic_joint)] = x(k);
@@ -127,7 +143,8 @@ class ReducedProblem {
         return false;
       const MasterJointArray q = ToArray(data_.readings[i]);
       for (std::size_t j : used_)
-        f(row++) = WrapAngle(q[j] - correction.ReadingOf(j, at.h[j])) / options_.reading_std_rad[j];
+        f(row++) = WrapAngle(q[j] - correction.ReadingOf(j, at.h[j], directions_[i][j])) /
+                   options_.reading_std_rad[j];
       if (!data_.jig_poses.empty()) {
         const Eigen::Vector3d e = RotationVectorBetween(poses_[i], data_.jig_poses[i]);
         for (int a = 0; a < 3; ++a) f(row++) = e(a) / data_.jig_std_rad;
@@ -170,12 +187,14 @@ class ReducedProblem {
       Eigen::Vector3d b = Eigen::Vector3d::Zero();
       for (std::size_t j : used_) {
         const double w = 1.0 / (options_.reading_std_rad[j] * options_.reading_std_rad[j]);
-        // d(reading)/d(angle) = 1 - c sin + s cos.
-        const double slope = 1.0 - correction.harmonic_cos_rad[j] * std::sin(at.h[j]) +
-                             correction.harmonic_sin_rad[j] * std::cos(at.h[j]);
+        // d(reading)/d(angle) = 1 - c sin + s cos, at the shaft.
+        const int direction = directions_[i][j];
+        const double shaft = at.h[j] - 0.5 * direction * correction.backlash_rad[j];
+        const double slope = 1.0 - correction.harmonic_cos_rad[j] * std::sin(shaft) +
+                             correction.harmonic_sin_rad[j] * std::cos(shaft);
         const Eigen::Vector3d h = slope * at.H.row(static_cast<Eigen::Index>(j)).transpose();
         N += w * h * h.transpose();
-        b += w * WrapAngle(q[j] - correction.ReadingOf(j, at.h[j])) * h;
+        b += w * WrapAngle(q[j] - correction.ReadingOf(j, at.h[j], direction)) * h;
       }
       if (!data_.jig_poses.empty()) {  // the prior: R near the jig's pose
         const double w = 1.0 / (data_.jig_std_rad * data_.jig_std_rad);
@@ -200,6 +219,7 @@ class ReducedProblem {
   MasterJointArray mask_{};  // 1 for the sensed joints
   std::vector<Eigen::Matrix3d> poses_;
   std::vector<bool> seeded_;
+  std::vector<std::array<int, kMasterJointCount>> directions_;  // per pose and joint: -1, 0, +1
 };
 
 // The reduced Jacobian by central differences (step 1e-7 rad).
@@ -240,25 +260,6 @@ struct LmFunctor {
 };
 
 }  // namespace
-
-double JointCorrection::ReadingOf(std::size_t j, double angle) const {
-  return angle + offset_rad[j] + harmonic_cos_rad[j] * std::cos(angle) +
-         harmonic_sin_rad[j] * std::sin(angle);
-}
-
-double JointCorrection::AngleOf(std::size_t j, double reading) const {
-  double angle = reading - offset_rad[j];
-  if (harmonic_cos_rad[j] == 0.0 && harmonic_sin_rad[j] == 0.0) return angle;
-  // Contracts by |(c, s)| a step: a few steps reach rounding (it runs on every reading).
-  for (int it = 0; it < 20; ++it) {
-    const double next = reading - offset_rad[j] - harmonic_cos_rad[j] * std::cos(angle) -
-                        harmonic_sin_rad[j] * std::sin(angle);
-    const bool converged = std::abs(next - angle) <= 1e-15;
-    angle = next;
-    if (converged) break;
-  }
-  return angle;
-}
 
 std::vector<std::string> IdentifiableParameterNames() {
   std::vector<std::string> names;

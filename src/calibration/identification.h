@@ -27,33 +27,27 @@
 #include <Eigen/Core>
 
 #include "src/core/joint_angles.h"
+#include "src/calibration/joint_correction.h"
 #include "src/core/status.h"
 #include "src/master/as_built.h"
 #include "src/master/master_geometry.h"
 
 namespace spmtwin::kin {
 
-// What the identification says of each sensed joint's reading of its angle theta:
-//   reading = theta + offset + c cos(theta) + s sin(theta)
-// (a zero offset, and an encoder's once-per-revolution error A sin(theta + phase) =
-// A sin(phase) cos(theta) + A cos(phase) sin(theta)).
-struct JointCorrection {
-  MasterJointArray offset_rad{}, harmonic_cos_rad{}, harmonic_sin_rad{};
-  double ReadingOf(std::size_t joint, double angle_rad) const;
-  // The angle whose reading this is (the inverse, by fixed point: |c|, |s| << 1).
-  double AngleOf(std::size_t joint, double reading_rad) const;
-};
-
 // The parameters that can be asked for, by name:
 //   offset_t1A, offset_t1B, offset_t2B, offset_t3B, offset_t1C, offset_t2C, offset_t3C
 //     (a sensed joint's zero offset: the reading minus the joint's angle, rad);
 //   harmonic_t1A, ... (a sensed joint's encoder harmonic: its two coefficients c, s);
+//   backlash_t1A, ... (the play between a sensed joint's link and its sensor, full width:
+//     each pose's direction of push from the readings' order, PlayDirection);
 //   B.alpha, B.beta, B.gamma, B.beta1, B.eta, B.zeta (and C.*), A.gamma, A.zeta
 //     (a leg's angle errors, rad: LegErrors).
 std::vector<std::string> IdentifiableParameterNames();
 
 struct BenchData {
-  std::vector<MasterJointAngles> readings;  // one per pose; the sensed joints' columns read
+  // One per pose, in the order the poses were visited (a play's direction is read from it);
+  // the sensed joints' columns read.
+  std::vector<MasterJointAngles> readings;
   // Procedure (b): each pose's jig orientation (empty for procedure a; else one per pose).
   std::vector<Eigen::Matrix3d> jig_poses;
   double jig_std_rad = 0.0;  // the jig's accuracy, per axis (procedure b), > 0
@@ -92,7 +86,7 @@ struct IdentificationResult {
   // in `parameters`.
   Eigen::MatrixXd correlation;
   AsBuiltErrors errors;        // the identified leg errors (0 where not asked)
-  JointCorrection correction;  // the offsets and harmonics (0 where not asked): off readings
+  JointCorrection correction;  // offsets, harmonics, plays (0 where not asked): ReadingCorrector
   double rms_weighted_residual = 0.0;  // sqrt(chi^2 / (residuals - unknowns)): ~1 if the model fits
   int poses = 0, residuals = 0, evaluations = 0;
   std::vector<Eigen::Matrix3d> poses_R;  // the fitted orientations
