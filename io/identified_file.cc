@@ -74,8 +74,8 @@ std::string IdentifiedGeometryYaml(const kin::MasterGeometryParams& p,
                                    const kin::IdentificationResult& r, const std::string& source) {
   std::string y = fmt::format(
       "# An identified geometry (spmtwin calibrate, from {}): the nominal device's keys, then\n"
-      "# what the identification found. Any --geometry takes it; spmtwin fkm also takes the\n"
-      "# joint offsets off its input readings. Angles in rad.\n",
+      "# what the identification found. Any --geometry takes it; spmtwin fkm also corrects its\n"
+      "# input readings with it and reads them through the identified legs. Angles in rad.\n",
       source);
   y += fmt::format("alpha_rad: {}\nbeta_rad: {}\ngamma_rad: {}\nbeta1_rad: {}\neta_B_rad: {}\n",
                    p.alpha, p.beta, p.gamma, p.beta1, p.eta_B);

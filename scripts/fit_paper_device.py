@@ -8,14 +8,17 @@ relative misses of the six figures (mean over seeds of |phi mean| and of phi std
 method) with penalties when serial is not the largest or classic is more than 0.03 deg
 from improved. Deterministic: the same spmtwin gives the same evaluations and the same fit.
 
-Writes sim/scenarios/paper_table2.yaml (from the template below, the fitted values in it)
-and sim/scenarios/data/paper_device_fit.json (every evaluation, the result, the machine).
-Takes ~15-25 minutes on 2 cores. Usage: scripts/fit_paper_device.py [--max-evaluations N]
+Writes sim/scenarios/paper_table2.yaml (from the template below, the fitted values in it),
+the calibration scenarios (the same with a bench procedure: calibration_redundancy.yaml,
+calibration_fixture.yaml) and sim/scenarios/data/paper_device_fit.json (every evaluation,
+the result, the machine). Takes ~15-25 minutes on 2 cores.
+Usage: scripts/fit_paper_device.py [--max-evaluations N] [--rewrite]
 """
 import argparse
 import json
 import os
 import platform
+import re
 import subprocess
 import sys
 import tempfile
@@ -110,6 +113,34 @@ def scenario_text(values):
     return TEMPLATE.format(pin=f"{PIN_STIFFNESS_NM_PER_RAD:g}", **{k: f"{v:.4g}" for k, v in values.items()})
 
 
+# The same device after a bench procedure (README, "Calibration by identification"): the
+# preset with `procedure` set, so that the two can never drift apart.
+CALIBRATION_SCENARIOS = {p: os.path.join(ROOT, "sim", "scenarios", f"calibration_{p}.yaml")
+                         for p in ("redundancy", "fixture")}
+
+
+def calibration_scenario_text(values, procedure):
+    text = scenario_text(values)
+    text = re.sub(r"procedure: none( +)#",
+                  lambda m: f"procedure: {procedure}" + " " * max(1, len(m.group(1)) + 4 - len(procedure)) + "#",
+                  text, count=1)
+    text = text.replace("name: paper_table2", f"name: calibration_{procedure}", 1)
+    text = text.replace("output: out/paper_table2", f"output: out/calibration_{procedure}", 1)
+    header = (f"# Table 2 after the {procedure} procedure: sim/scenarios/paper_table2.yaml with\n"
+              f"# calibration.identification.procedure: {procedure}, written with it by\n"
+              "# scripts/fit_paper_device.py (--rewrite: from the fit's output, without fitting).\n")
+    return header + text
+
+
+def write_scenarios(values):
+    """paper_table2.yaml and the calibration scenarios, from the fitted values."""
+    for path, text in [(SCENARIO, scenario_text(values))] + [
+            (path, calibration_scenario_text(values, p)) for p, path in CALIBRATION_SCENARIOS.items()]:
+        with open(path + ".tmp", "w") as f:
+            f.write(text)
+        os.replace(path + ".tmp", path)
+
+
 def figures(scenario_path, work):
     """The six figures (deg) of a 20-seed Monte Carlo of `scenario_path`."""
     out = os.path.join(work, "mc")
@@ -150,7 +181,14 @@ def main():
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--max-evaluations", type=int, default=90)
+    parser.add_argument("--rewrite", action="store_true",
+                        help="write the scenarios from the fit's output (after a change of the template), no fit")
     args = parser.parse_args()
+    if args.rewrite:
+        with open(FIT_OUTPUT) as f:
+            write_scenarios(json.load(f)["result"]["parameters"])
+        print(f"fit: wrote {SCENARIO} and {', '.join(CALIBRATION_SCENARIOS.values())}", file=sys.stderr)
+        return
     if not os.access(SPMTWIN, os.X_OK):
         sys.exit(f"fit: {SPMTWIN} is missing: run scripts/build.sh first")
     names = [p[0] for p in PARAMETERS]
@@ -175,9 +213,7 @@ def main():
         fit = minimize(evaluate, start, method="Nelder-Mead", bounds=[(0.0, 1.0)] * len(names),
                        options={"maxfev": args.max_evaluations, "xatol": 0.01, "fatol": 1e-4})
     best = min(evaluations, key=lambda e: e["loss"])
-    with open(SCENARIO + ".tmp", "w") as f:
-        f.write(scenario_text(best["parameters"]))
-    os.replace(SCENARIO + ".tmp", SCENARIO)
+    write_scenarios(best["parameters"])
     report = {
         "what": "scripts/fit_paper_device.py: the paper_device preset's free parameters fitted to Table 2",
         "paper_deg": PAPER,

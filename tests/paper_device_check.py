@@ -5,7 +5,7 @@
    scripts/fit_paper_device.py filled with the parameters in
    sim/scenarios/data/paper_device_fit.json, byte for byte (no hand-tuning after the fit);
    every parameter inside the physical range its README line gives (the fit's bounds: a
-   hand-edited fit file is caught).
+   hand-edited fit file is caught); the calibration scenarios are it with their procedure.
 2. A 20-seed Monte Carlo of it (spmtwin montecarlo + merge) gives each of the six figures
    within 15 % of the paper, serial the largest mean and std, classic within 0.03 deg of
    improved in both. Exit 1 naming what failed.
@@ -30,6 +30,10 @@ def main():
     values = fitted["result"]["parameters"]
     if open(fit.SCENARIO).read() != fit.scenario_text(values):
         failures.append(f"{fit.SCENARIO} is not the fit's output ({fit.FIT_OUTPUT}): rerun scripts/fit_paper_device.py")
+    for procedure, path in fit.CALIBRATION_SCENARIOS.items():
+        if not os.path.exists(path) or open(path).read() != fit.calibration_scenario_text(values, procedure):
+            failures.append(f"{path} is not the fit's output with the {procedure} procedure: "
+                            "rerun scripts/fit_paper_device.py --rewrite")
     for name, lower, upper, _ in fit.PARAMETERS:
         if not lower <= values[name] <= upper:
             failures.append(f"{name} = {values[name]} is outside its physical range [{lower}, {upper}]")

@@ -404,6 +404,8 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
     if (result.rms_weighted_residual > 1.0)
       covariance *= result.rms_weighted_residual * result.rms_weighted_residual;
     problem.Apply(x, result.errors, result.correction);
+    // A play estimated below 0 (no play, within its std) is applied as none.
+    for (double& play : result.correction.backlash_rad) play = std::max(play, 0.0);
     result.poses_R = problem.poses();
   }
   int k = 0;

@@ -39,7 +39,8 @@ namespace spmtwin::kin {
 //     (a sensed joint's zero offset: the reading minus the joint's angle, rad);
 //   harmonic_t1A, ... (a sensed joint's encoder harmonic: its two coefficients c, s);
 //   backlash_t1A, ... (the play between a sensed joint's link and its sensor, full width:
-//     each pose's direction of push from the readings' order, PlayDirection);
+//     each pose's direction of push from the readings' order, PlayDirection; an estimate
+//     below 0 is reported as found and applied as no play);
 //   B.alpha, B.beta, B.gamma, B.beta1, B.eta, B.zeta (and C.*), A.gamma, A.zeta
 //     (a leg's angle errors, rad: LegErrors).
 std::vector<std::string> IdentifiableParameterNames();

@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 
+#include <Eigen/LU>
+
 #include "src/fkm/classic_fkm.h"
 #include "src/fkm/fused_fkm.h"
 #include "src/fkm/improved_fkm.h"
@@ -59,6 +61,14 @@ FkmResult SolveFused(SolverState& s, const MasterJointAngles& q) {
   return result;
 }
 
+// How a method reads the joints through a device model (FkmSolver's model constructor).
+enum class ModelReading {
+  kItself,        // the method takes the model (serial: its leg's chain; fused: each leg's)
+  kNewton,        // a closed form of the nominal device on three readings, then Newton on the
+                  // model's three equations (quadratic: two or three steps)
+  kReadingShift,  // an over-determined closed form: its fixed point q - (h_model(R) - h_nominal(R))
+};
+
 // The methods: one row each, in the order of FkmMethod.
 struct MethodRow {
   FkmMethod method;
@@ -66,13 +76,15 @@ struct MethodRow {
   std::array<MasterJoint, 5> inputs;  // the first `input_count`; serial: leg B's
   std::size_t input_count;
   FkmResult (*solve)(SolverState&, const MasterJointAngles&);
-  bool reads_model_by_shift;  // a closed form of the nominal device (FkmSolver's model ctor)
+  ModelReading through_model;  // with FkmSolver's model constructor
 };
 constexpr std::array<MethodRow, 4> kMethods = {{
-    {FkmMethod::kClassic, "classic", {J::k1A, J::k1B, J::k1C}, 3, SolveClassic, true},
-    {FkmMethod::kImproved, "improved", {J::k1A, J::k1B, J::k1C, J::k3B}, 4, SolveImproved, true},
-    {FkmMethod::kSerial, "serial", {J::k1B, J::k2B, J::k3B}, 3, SolveSerial, false},
-    {FkmMethod::kFused, "fused", {J::k1A, J::k1B, J::k2B, J::k3B, J::k1C}, 5, SolveFused, false},
+    {FkmMethod::kClassic, "classic", {J::k1A, J::k1B, J::k1C}, 3, SolveClassic, ModelReading::kNewton},
+    {FkmMethod::kImproved, "improved", {J::k1A, J::k1B, J::k1C, J::k3B}, 4, SolveImproved,
+     ModelReading::kReadingShift},
+    {FkmMethod::kSerial, "serial", {J::k1B, J::k2B, J::k3B}, 3, SolveSerial, ModelReading::kItself},
+    {FkmMethod::kFused, "fused", {J::k1A, J::k1B, J::k2B, J::k3B, J::k1C}, 5, SolveFused,
+     ModelReading::kItself},
 }};
 constexpr std::array<MasterJoint, 3> kSerialLegCInputs = {J::k1C, J::k2C, J::k3C};
 constexpr std::array<FkmMethod, kMethods.size()> kAllMethods = [] {
@@ -83,9 +95,10 @@ constexpr std::array<FkmMethod, kMethods.size()> kAllMethods = [] {
 
 const MethodRow& RowOf(FkmMethod method) { return kMethods[static_cast<std::size_t>(method)]; }
 
-// The closed forms' passes through a device model: until the answer moves less than this
+// Reading through a device model: until a step (a pass) moves the answer less than this
 // (rad), at most this many.
-constexpr double kModelPassTolerance = 1e-12;
+constexpr double kModelNewtonTolerance = 1e-12;
+constexpr double kModelPassTolerance = 1e-10;
 constexpr int kMaxModelPasses = 12;
 
 // What the model's legs change in the readings of `inputs` at R: h_model(R) - h_nominal(R).
@@ -103,6 +116,33 @@ bool ModelReadingShift(const AsBuiltDevice& model, const Eigen::Matrix3d& R_0E,
     shift[j] = WrapAngle(through_model.h[j] - through_nominal.h[j]);
   }
   return true;
+}
+
+// Newton from R on the model's equations h_model(R) = q over three inputs. Its status:
+// kUnreachable when a leg cannot reach a step's pose, kNoRealRoot when it does not converge.
+SolveStatus NewtonOnModel(const AsBuiltDevice& model, const MasterJointAngles& q,
+                          std::span<const MasterJoint> inputs, Eigen::Matrix3d& R_0E) {
+  MasterJointArray used{};
+  for (MasterJoint joint : inputs) used[Index(joint)] = 1.0;
+  const MasterJointArray readings = ToArray(q);
+  for (int step = 0; step < kMaxModelPasses; ++step) {
+    FusedMeasurement at;
+    if (!FusedMeasurementAtPerLeg(model.leg(Leg::kA), model.leg(Leg::kB), model.leg(Leg::kC), R_0E,
+                                  used, at))
+      return SolveStatus::kUnreachable;
+    Eigen::Matrix3d H;
+    Eigen::Vector3d residual;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::size_t j = Index(inputs[k]);
+      H.row(static_cast<Eigen::Index>(k)) = at.H.row(static_cast<Eigen::Index>(j));
+      residual(static_cast<Eigen::Index>(k)) = WrapAngle(readings[j] - at.h[j]);
+    }
+    const Eigen::Vector3d delta = H.partialPivLu().solve(residual);
+    if (!delta.allFinite()) return SolveStatus::kNoRealRoot;
+    R_0E = RotatedBy(delta, R_0E);
+    if (delta.norm() < kModelNewtonTolerance) return SolveStatus::kOk;
+  }
+  return SolveStatus::kNoRealRoot;
 }
 
 static_assert(
@@ -160,7 +200,12 @@ FkmResult FkmSolver::Solve(const MasterJointAngles& q) {
   fell_back_ = false;
   const MethodRow& row = RowOf(method_);
   FkmResult result = row.solve(state, q);
-  if (model_ != nullptr && row.reads_model_by_shift) {
+  if (model_ != nullptr && row.through_model == ModelReading::kNewton && HasValue(result.status)) {
+    const SolveStatus status =
+        NewtonOnModel(*model_, q, FkmInputs(method_, options_.serial_leg), result.R_0E);
+    if (status != SolveStatus::kOk) result = FailedFkmResult(status);
+  }
+  if (model_ != nullptr && row.through_model == ModelReading::kReadingShift) {
     const std::span<const MasterJoint> inputs = FkmInputs(method_, options_.serial_leg);
     const bool fell_back = fell_back_;
     for (int pass = 0; HasValue(result.status); ++pass) {

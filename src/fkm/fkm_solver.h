@@ -53,12 +53,13 @@ class FkmSolver {
   // Reads the joints through a device model with one geometry per leg (an identified device:
   // the nominal one with the leg errors calibration identified). Serial: leg k's own chain;
   // fused: each leg's joints through its own geometry. Classic and improved, whose closed
-  // forms assume the nominal device: solved on it, then the readings moved by what the
-  // model's legs change at that answer, q - (h_model(R) - h_nominal(R)), and solved again,
-  // until the answer moves less than 1e-12 rad (the fixed point is the orientation whose
-  // readings through the model are q; each pass costs one more solve, ~3-5 for leg errors of
-  // 1e-3 rad; kNoRealRoot if 12 do not converge, kUnreachable if the model's legs cannot
-  // reach an answer).
+  // forms assume the nominal device, are solved on it first; then classic (three readings)
+  // by Newton on the model's three equations to 1e-12 rad, and improved (four, which its
+  // closed form reconciles its own way) by the readings moved by what the model's legs
+  // change at its answer, q - (h_model(R) - h_nominal(R)), solved again until the answer
+  // moves less than 1e-10 rad (the fixed point: the orientation whose readings through the
+  // model are q; ~3-5 passes for leg errors of 1e-3 rad, each one more solve). kNoRealRoot
+  // if 12 steps or passes do not converge, kUnreachable if the model's legs cannot reach.
   FkmSolver(const AsBuiltDevice& model, FkmMethod method, const FkmSolverOptions& options = {});
 
   // The platform orientation from the joint readings (model angles, rad); only the method's
