@@ -141,7 +141,8 @@ struct ControllerContext {
   // The state before the first step (the master already at its start pose). A controller
   // may put its own robot at its start here, then call mj_forward.
   mjData* data = nullptr;
-  // The geometry the solvers assume (the scenario's `geometry`).
+  // The nominal geometry (the scenario's `geometry`); the joints are read through
+  // `master_model`, below.
   const kin::MasterGeometry* geometry = nullptr;
   // The master's joint readings (model angles, rad; calibrated sensors, or the exact angles
   // when the scenario has no `sensors`), updated at every tick before any controller.

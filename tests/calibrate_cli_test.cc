@@ -54,6 +54,27 @@ std::string BenchCsv(const fs::path& file, int poses, bool jig,
   return file.string();
 }
 
+// `spmtwin fkm --method METHOD --geometry IDENTIFIED --in BENCH`: the largest angle between
+// its poses and `truth`, row by row (infinite when it fails, gives fewer rows or a NaN pose).
+double WorstFkmError(const std::string& method, const std::string& identified,
+                     const std::string& bench, const std::vector<Eigen::Matrix3d>& truth) {
+  const testing::CommandRun fkm = testing::RunCommand(
+      kCli + " fkm --method " + method + " --geometry " + identified + " --in " + bench);
+  EXPECT_EQ(fkm.exit_code, 0) << fkm.err;
+  std::istringstream out(fkm.out);
+  io::CsvReader csv(out, "fkm output");
+  double worst = 0.0;
+  for (const Eigen::Matrix3d& R : truth) {
+    if (fkm.exit_code != 0 || !csv.Next()) return INFINITY;
+    const Eigen::Quaterniond q(csv.Number(csv.Column("qw")), csv.Number(csv.Column("qx")),
+                               csv.Number(csv.Column("qy")), csv.Number(csv.Column("qz")));
+    const double error = kin::RotationAngleBetween(q.toRotationMatrix(), R);
+    if (!std::isfinite(error)) return INFINITY;  // a failed row (NaN pose)
+    worst = std::max(worst, error);
+  }
+  return worst;
+}
+
 TEST(Calibrate, TheIdentifiedOffsetsComeOffTheReadingsInFkm) {
   const fs::path dir = testing::FreshTestDir();
   std::vector<Eigen::Matrix3d> truth;
@@ -69,21 +90,8 @@ TEST(Calibrate, TheIdentifiedOffsetsComeOffTheReadingsInFkm) {
                             MasterJoint::k1C}) {
     EXPECT_NEAR(c.correction.offset_rad[kin::Index(joint)], Offsets()[kin::Index(joint)], 1e-9);
   }
-  for (const char* method : {"serial", "classic", "fused"}) {
-    const testing::CommandRun fkm = testing::RunCommand(
-        kCli + " fkm --method " + method + " --geometry " + identified + " --in " + bench);
-    ASSERT_EQ(fkm.exit_code, 0) << fkm.err;
-    std::istringstream out(fkm.out);
-    io::CsvReader csv(out, "fkm output");
-    double worst = 0.0;
-    for (const Eigen::Matrix3d& R : truth) {
-      ASSERT_TRUE(csv.Next());
-      const Eigen::Quaterniond q(csv.Number(csv.Column("qw")), csv.Number(csv.Column("qx")),
-                                 csv.Number(csv.Column("qy")), csv.Number(csv.Column("qz")));
-      worst = std::max(worst, kin::RotationAngleBetween(q.toRotationMatrix(), R));
-    }
-    EXPECT_LE(worst, 1e-8) << method;
-  }
+  for (const char* method : {"serial", "classic", "fused"})
+    EXPECT_LE(WorstFkmError(method, identified, bench, truth), 1e-8) << method;
 }
 
 // A device as built (two leg errors) with play on t2B, on a jig: calibrate identifies the
@@ -126,21 +134,8 @@ TEST(Calibrate, IdentifiedLegsAndPlayAreReadBackByFkm) {
   EXPECT_NEAR(c.correction.backlash_rad[t2B], kPlay, 1e-9);
   EXPECT_NEAR(c.leg_errors.B.alpha_rad, errors.B.alpha_rad, 1e-9);
   EXPECT_NEAR(c.leg_errors.C.beta_rad, errors.C.beta_rad, 1e-9);
-  for (const char* method : {"serial", "classic", "improved", "fused"}) {
-    const testing::CommandRun fkm = testing::RunCommand(
-        kCli + " fkm --method " + method + " --geometry " + identified + " --in " + bench);
-    ASSERT_EQ(fkm.exit_code, 0) << fkm.err;
-    std::istringstream out(fkm.out);
-    io::CsvReader csv(out, "fkm output");
-    double worst = 0.0;
-    for (const Eigen::Matrix3d& R : truth) {
-      ASSERT_TRUE(csv.Next());
-      const Eigen::Quaterniond q(csv.Number(csv.Column("qw")), csv.Number(csv.Column("qx")),
-                                 csv.Number(csv.Column("qy")), csv.Number(csv.Column("qz")));
-      worst = std::max(worst, kin::RotationAngleBetween(q.toRotationMatrix(), R));
-    }
-    EXPECT_LE(worst, 1e-8) << method;
-  }
+  for (const char* method : {"serial", "classic", "improved", "fused"})
+    EXPECT_LE(WorstFkmError(method, identified, bench, truth), 1e-8) << method;
 }
 
 TEST(Calibrate, TheFixtureProcedureNeedsTheJigsAccuracy) {

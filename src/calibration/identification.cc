@@ -79,10 +79,11 @@ class ReducedProblem {
     seeded_.assign(data.readings.size(), false);
     // Each pose's direction of push through each joint's play, from the readings' order.
     directions_.resize(data.readings.size());
-    for (std::size_t j : used_) {
-      PlayDirection direction(PlayThreshold(options.reading_std_rad[j]));
-      for (std::size_t i = 0; i < data.readings.size(); ++i)
-        directions_[i][j] = direction.Update(ToArray(data.readings[i])[j]);
+    std::array<PlayDirection, kMasterJointCount> direction;
+    for (std::size_t j : used_) direction[j] = PlayDirection(PlayThreshold(options.reading_std_rad[j]));
+    for (std::size_t i = 0; i < data.readings.size(); ++i) {
+      const MasterJointArray q = ToArray(data.readings[i]);
+      for (std::size_t j : used_) directions_[i][j] = direction[j].Update(q[j]);
     }
   }
 

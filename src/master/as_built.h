@@ -1,7 +1,8 @@
 // The device as built: the nominal geometry of docs/CONVENTIONS.md with the errors of manufacture
-// and assembly, leg by leg. The solvers assume the nominal geometry (that is all a real
-// controller knows); the twin simulates the device as built, so that the solvers' errors
-// have the physical causes a real device's have.
+// and assembly, leg by leg. The twin simulates the device as built, so that the solvers' errors
+// have the physical causes a real device's have; the solvers assume the nominal geometry
+// (all an uncalibrated controller knows) or, after identification, a device of this kind with
+// the identified leg errors (kin::FkmSolver's model constructor).
 #pragma once
 
 #include <array>
