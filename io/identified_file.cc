@@ -20,8 +20,9 @@ IdentifiedCalibration LoadIdentifiedCalibration(const std::string& path) {
       const std::string column = kin::kMasterJointColumns[j];
       double& offset = calibration.correction.offset_rad[j];
       if (offsets.Has(column)) offset = offsets.Number(column);
-      if (std::abs(offset) > 0.5)
-        offsets.Fail(column, "an offset beyond 0.5 rad is no calibration of this device");
+      if (!(std::abs(offset) <= kMaxIdentifiedOffsetRad))
+        offsets.Fail(column, fmt::format("an offset beyond {} rad is no calibration of this device",
+                                         kMaxIdentifiedOffsetRad));
     }
     offsets.Finish();
   }
@@ -33,9 +34,10 @@ IdentifiedCalibration LoadIdentifiedCalibration(const std::string& path) {
       YamlMap h = harmonics.Map(column);
       calibration.correction.harmonic_cos_rad[j] = h.Number("cos", 0.0);
       calibration.correction.harmonic_sin_rad[j] = h.Number("sin", 0.0);
-      if (std::hypot(calibration.correction.harmonic_cos_rad[j],
-                     calibration.correction.harmonic_sin_rad[j]) > 0.1)
-        h.Fail("", "a harmonic beyond 0.1 rad is no encoder of this device");
+      if (!(std::hypot(calibration.correction.harmonic_cos_rad[j],
+                       calibration.correction.harmonic_sin_rad[j]) <= kMaxIdentifiedHarmonicRad))
+        h.Fail("", fmt::format("a harmonic beyond {} rad is no encoder of this device",
+                               kMaxIdentifiedHarmonicRad));
       h.Finish();
     }
     harmonics.Finish();
@@ -47,8 +49,8 @@ IdentifiedCalibration LoadIdentifiedCalibration(const std::string& path) {
       if (!plays.Has(column)) continue;
       double& play = calibration.correction.backlash_rad[j];
       play = plays.Number(column);
-      if (!(play >= 0.0) || play > 0.1)
-        plays.Fail(column, "a play must be in [0, 0.1] rad");
+      if (!(play >= 0.0 && play <= kMaxIdentifiedPlayRad))
+        plays.Fail(column, fmt::format("a play must be in [0, {}] rad", kMaxIdentifiedPlayRad));
     }
     plays.Finish();
   }
@@ -68,6 +70,24 @@ IdentifiedCalibration LoadIdentifiedCalibration(const std::string& path) {
   identified.Allow("report");
   identified.Finish();
   return calibration;
+}
+
+std::string IdentifiedValueProblem(const kin::IdentificationResult& r) {
+  const kin::JointCorrection& c = r.correction;
+  for (std::size_t j = 0; j < kin::kMasterJointCount; ++j) {
+    const std::string joint = kin::kMasterJointColumns[j];
+    if (!(std::abs(c.offset_rad[j]) <= kMaxIdentifiedOffsetRad))
+      return fmt::format("offset_{} = {:.4g} rad is beyond {} rad", joint, c.offset_rad[j],
+                         kMaxIdentifiedOffsetRad);
+    const double harmonic = std::hypot(c.harmonic_cos_rad[j], c.harmonic_sin_rad[j]);
+    if (!(harmonic <= kMaxIdentifiedHarmonicRad))
+      return fmt::format("harmonic_{} = {:.4g} rad is beyond {} rad", joint, harmonic,
+                         kMaxIdentifiedHarmonicRad);
+    if (!(c.backlash_rad[j] <= kMaxIdentifiedPlayRad))
+      return fmt::format("backlash_{} = {:.4g} rad is beyond {} rad", joint, c.backlash_rad[j],
+                         kMaxIdentifiedPlayRad);
+  }
+  return "";
 }
 
 std::string IdentifiedGeometryYaml(const kin::MasterGeometryParams& p,

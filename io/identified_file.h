@@ -21,6 +21,15 @@ struct IdentifiedCalibration {
   kin::AsBuiltErrors leg_errors;
 };
 
+// The largest values an identified file may hold (rad): beyond them it is no calibration of
+// this device. The reader refuses them; the writer's caller checks with IdentifiedValueProblem.
+inline constexpr double kMaxIdentifiedOffsetRad = 0.5;
+inline constexpr double kMaxIdentifiedHarmonicRad = 0.1;  // |(cos, sin)|
+inline constexpr double kMaxIdentifiedPlayRad = 0.1;
+
+// The first value of `result` beyond those limits, as "offset_t2B = 0.7 rad ...", or "".
+std::string IdentifiedValueProblem(const kin::IdentificationResult& result);
+
 // The `identified` section of a geometry file (none: present = false). Throws InputError
 // naming file, line and key for a malformed section.
 IdentifiedCalibration LoadIdentifiedCalibration(const std::string& path);

@@ -97,6 +97,36 @@ TEST(Calibrate, TheIdentifiedOffsetsComeOffTheReadingsInFkm) {
 // A device as built (two leg errors) with play on t2B, on a jig: calibrate identifies the
 // offsets, the legs and the play, and spmtwin fkm, reading the rows in order (the play's
 // direction from their trend) through the identified legs, gives every method's pose back.
+// Jig bench readings of `device` at SampleWorkspace(60, 23), t2B's sensor behind a play of
+// `play_rad` (its shaft follows the link only when pushed; it starts mid-play).
+std::string PlayBenchCsv(const fs::path& file, const kin::AsBuiltDevice& device, double play_rad,
+                         std::vector<Eigen::Matrix3d>& truth) {
+  const std::size_t t2B = kin::Index(MasterJoint::k2B);
+  truth = kin::SampleWorkspace(60, 23);
+  std::ofstream out(file);
+  out << "t1A,t1B,t2B,t3B,t1C,qw,qx,qy,qz\n";
+  double shaft = NAN;
+  for (const Eigen::Matrix3d& R : truth) {
+    kin::MasterJointArray q = kin::ToArray(*kin::DeviceReadings(device, Offsets(), R));
+    const double link = q[t2B];
+    shaft = std::isfinite(shaft) ? std::clamp(shaft, link - play_rad / 2, link + play_rad / 2) : link;
+    q[t2B] = shaft;
+    const Eigen::Quaterniond quat(R);
+    out << fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
+                       q[kin::Index(MasterJoint::k1A)], q[kin::Index(MasterJoint::k1B)], q[t2B],
+                       q[kin::Index(MasterJoint::k3B)], q[kin::Index(MasterJoint::k1C)], quat.w(),
+                       quat.x(), quat.y(), quat.z());
+  }
+  return file.string();
+}
+
+const std::string kPlayParameters =
+    " --parameters offset_t1A,offset_t1B,offset_t2B,offset_t3B,offset_t1C,backlash_t2B,B.alpha,"
+    "C.beta";
+
+// A device as built (two leg errors) with play on t2B, on a jig: calibrate identifies the
+// offsets, the legs and the play, and spmtwin fkm, reading the rows in order (the play's
+// direction from their trend) through the identified legs, gives every method's pose back.
 TEST(Calibrate, IdentifiedLegsAndPlayAreReadBackByFkm) {
   const fs::path dir = testing::FreshTestDir();
   kin::AsBuiltErrors errors;
@@ -105,30 +135,12 @@ TEST(Calibrate, IdentifiedLegsAndPlayAreReadBackByFkm) {
   const kin::AsBuiltDevice device(kin::MasterGeometry::Default(), errors);
   constexpr double kPlay = 0.003;  // rad, full width
   const std::size_t t2B = kin::Index(MasterJoint::k2B);
-  std::vector<Eigen::Matrix3d> truth = kin::SampleWorkspace(60, 23);
-  {
-    std::ofstream out(dir / "bench.csv");
-    out << "t1A,t1B,t2B,t3B,t1C,qw,qx,qy,qz\n";
-    double shaft = NAN;
-    for (const Eigen::Matrix3d& R : truth) {
-      kin::MasterJointArray q = kin::ToArray(*kin::DeviceReadings(device, Offsets(), R));
-      // The sensor's shaft follows the link only when pushed (it starts mid-play).
-      const double link = q[t2B];
-      shaft = std::isfinite(shaft) ? std::clamp(shaft, link - kPlay / 2, link + kPlay / 2) : link;
-      q[t2B] = shaft;
-      const Eigen::Quaterniond quat(R);
-      out << fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n",
-                         q[kin::Index(MasterJoint::k1A)], q[kin::Index(MasterJoint::k1B)], q[t2B],
-                         q[kin::Index(MasterJoint::k3B)], q[kin::Index(MasterJoint::k1C)], quat.w(),
-                         quat.x(), quat.y(), quat.z());
-    }
-  }
-  const std::string bench = (dir / "bench.csv").string();
+  std::vector<Eigen::Matrix3d> truth;
+  const std::string bench = PlayBenchCsv(dir / "bench.csv", device, kPlay, truth);
   const std::string identified = (dir / "identified.yaml").string();
   const testing::CommandRun run = testing::RunCommand(
       kCli + " calibrate --in " + bench + " --out " + identified + " --jig-std-deg 1e-6" +
-      " --parameters offset_t1A,offset_t1B,offset_t2B,offset_t3B,offset_t1C,backlash_t2B,"
-      "B.alpha,C.beta");
+      kPlayParameters);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const io::IdentifiedCalibration c = io::LoadIdentifiedCalibration(identified);
   EXPECT_NEAR(c.correction.backlash_rad[t2B], kPlay, 1e-9);
@@ -136,6 +148,24 @@ TEST(Calibrate, IdentifiedLegsAndPlayAreReadBackByFkm) {
   EXPECT_NEAR(c.leg_errors.C.beta_rad, errors.C.beta_rad, 1e-9);
   for (const char* method : {"serial", "classic", "improved", "fused"})
     EXPECT_LE(WorstFkmError(method, identified, bench, truth), 1e-8) << method;
+}
+
+// What no device of this kind has (a play beyond the identified file's 0.1 rad) is refused,
+// exit 2, and no file is written that the readers would refuse.
+TEST(Calibrate, AnIdentifiedValueBeyondTheFilesLimitsIsRefused) {
+  const fs::path dir = testing::FreshTestDir();
+  std::vector<Eigen::Matrix3d> truth;
+  const std::string bench = PlayBenchCsv(
+      dir / "bench.csv", kin::AsBuiltDevice::Nominal(kin::MasterGeometry::Default()), 0.15, truth);
+  const fs::path identified = dir / "identified.yaml";
+  const testing::CommandRun run = testing::RunCommand(
+      kCli + " calibrate --in " + bench + " --out " + identified.string() + " --jig-std-deg 1e-6" +
+      kPlayParameters);
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  // (0.13 rad, not 0.15: with so wide a play some moves between poses stay inside it.)
+  EXPECT_NE(run.err.find("the identification found backlash_t2B = "), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find(" rad is beyond 0.1 rad"), std::string::npos) << run.err;
+  EXPECT_FALSE(fs::exists(identified));
 }
 
 TEST(Calibrate, TheFixtureProcedureNeedsTheJigsAccuracy) {

@@ -104,30 +104,41 @@ TEST(FkmSolver, NonFiniteOrAbsurdInputIsInvalid) {
 // Through a device model (one geometry per leg): every method reads a device as built as
 // that device, each to its own precision (the closed forms by their fixed point), where the
 // nominal reading of the same device is off by its leg errors.
+// Leg errors of 0.1 and 0.3 deg (the paper's device has 0.04); leg B's angles and the
+// residual come through the model too.
 TEST(FkmSolver, ReadsTheJointsThroughADeviceModel) {
   const MasterGeometry& g = MasterGeometry::Default();
-  const AsBuiltDevice device(g, DrawAsBuiltErrors({.angle_std_rad = 0.1 * kDegToRad}, 7));
   const std::vector<Eigen::Matrix3d> poses = SampleWorkspace(400, 11);
-  for (FkmMethod method : AllFkmMethods()) {
-    for (bool tracking : {false, true}) {
-      FkmSolver through_model(device, method, {.tracking = tracking});
-      FkmSolver nominal(g, method, {.tracking = tracking});
-      double worst = 0.0, nominal_best = 1.0;
-      for (const Eigen::Matrix3d& R_0E : poses) {
-        const IkmResult readings = device.InverseKinematics(R_0E);
-        ASSERT_TRUE(HasValue(readings.status));
-        const FkmResult result = through_model.Solve(readings.q);
-        ASSERT_TRUE(HasValue(result.status)) << MethodName(method);
-        worst = std::max(worst, RotationAngleBetween(result.R_0E, R_0E));
-        const FkmResult off = nominal.Solve(readings.q);
-        if (HasValue(off.status))
+  for (double error_deg : {0.1, 0.3}) {
+    const AsBuiltDevice device(g, DrawAsBuiltErrors({.angle_std_rad = error_deg * kDegToRad}, 7));
+    for (FkmMethod method : AllFkmMethods()) {
+      for (bool tracking : {false, true}) {
+        const std::string label = std::string(MethodName(method)) + (tracking ? "_tracking" : "") +
+                                  "_" + std::to_string(error_deg).substr(0, 3) + "deg";
+        FkmSolver through_model(device, method, {.tracking = tracking});
+        FkmSolver nominal(g, method, {.tracking = tracking});
+        double worst = 0.0, worst_chain = 0.0, nominal_best = 1.0;
+        int nominal_answers = 0;
+        for (const Eigen::Matrix3d& R_0E : poses) {
+          const IkmResult readings = device.InverseKinematics(R_0E);
+          ASSERT_TRUE(HasValue(readings.status));
+          const FkmResult result = through_model.Solve(readings.q);
+          ASSERT_TRUE(HasValue(result.status)) << label;
+          worst = std::max(worst, RotationAngleBetween(result.R_0E, R_0E));
+          worst_chain = std::max({worst_chain, std::abs(result.chain_angles.theta2 - readings.q.leg_B.theta2),
+                                  std::abs(result.chain_angles.theta3 - readings.q.leg_B.theta3)});
+          const FkmResult off = nominal.Solve(readings.q);
+          if (!HasValue(off.status)) continue;
+          ++nominal_answers;
           nominal_best = std::min(nominal_best, RotationAngleBetween(off.R_0E, R_0E));
+        }
+        EXPECT_LE(worst, 1e-9) << label;
+        EXPECT_LE(worst_chain, 1e-9) << label;
+        // The test can tell them apart: the nominal reading of the same device is off.
+        EXPECT_GT(nominal_answers, 0) << label;
+        EXPECT_GE(nominal_best, 1e-6) << label;
+        RecordProperty(label + "_worst_rad", testing::Scientific(worst));
       }
-      EXPECT_LE(worst, 1e-9) << MethodName(method) << (tracking ? " tracking" : "");
-      EXPECT_GE(nominal_best, 1e-6) << MethodName(method);  // the test can tell them apart
-      RecordProperty(std::string(MethodName(method)) + (tracking ? "_tracking" : "") +
-                         "_worst_rad",
-                     testing::Scientific(worst));
     }
   }
 }

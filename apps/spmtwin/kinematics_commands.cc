@@ -217,6 +217,12 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   }
   fmt::print(stderr, "spmtwin calibrate: {} poses, {} procedure; weighted RMS residual {:.3f} (about 1 when the model fits)\n",
              result.poses, jig ? "fixture" : "redundancy", result.rms_weighted_residual);
+  if (const std::string problem = io::IdentifiedValueProblem(result); !problem.empty()) {
+    throw io::InputError(fmt::format(
+        "{}: the identification found {}: these are no bench data of this device (no file "
+        "written)",
+        input.name(), problem));
+  }
   io::OutputFile output(options.out, io::OutputFile::Mode::kReplace);
   WriteThenCommit(output, [&] {
     output.Write(io::IdentifiedGeometryYaml(geometry.params(), result, input.name()));
@@ -322,8 +328,8 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
   fkm->add_option("--geometry", fkm_options->geometry,
                   "Master geometry YAML (default: the device of docs/CONVENTIONS.md, as in "
                   "models/master_default.yaml); an identified one (spmtwin calibrate) also "
-                  "takes its offsets and harmonics off the readings and reads them through "
-                  "its legs' errors");
+                  "corrects the readings (offsets, harmonics, plays: the rows read as a time "
+                  "series) and reads them through its legs' errors");
   fkm->add_option("--in", fkm_options->in, "Input CSV (default: standard input)");
   fkm->add_option("--out", fkm_options->out, "Output CSV (default: standard output)");
   fkm->callback(
@@ -333,18 +339,19 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
   CLI::App* calibrate = app.add_subcommand(
       "calibrate",
       "Kinematic identification from bench data: the sensed joints' zero offsets and, when\n"
-      "asked and observable, the legs' angle errors (src/calibration/identification.h).\n"
-      "Input: a CSV with the columns spmtwin fkm reads (t1A, t1B, t2B, t3B, t1C, and t2C,\n"
-      "t3C if sensed; model angles, rad: a run's log.csv is one), one row per pose. Without\n"
-      "qw,qx,qy,qz columns: the redundancy procedure (the poses unknown); with them: the\n"
-      "fixture procedure (each row's jig pose, --jig-std-deg its accuracy). Readings are\n"
-      "weighted by the realistic sensors' std. Output: an identified-geometry YAML (the\n"
-      "geometry file's keys plus `identified`: offsets, leg errors, each parameter's std,\n"
-      "their correlations), which --geometry takes (spmtwin fkm then reads the joints through\n"
-      "the identified legs); parameters the data cannot separate are reported unobservable\n"
-      "and kept nominal (or, with --leg-tolerance-deg, held by the tolerance). Exit 2 for a\n"
-      "malformed file, a NaN reading,\n"
-      "too few poses or an unknown parameter.");
+      "asked, encoder harmonics, plays and the legs' angle errors\n"
+      "(src/calibration/identification.h). Input: a CSV with the columns spmtwin fkm reads\n"
+      "(t1A, t1B, t2B, t3B, t1C, and t2C, t3C if sensed; model angles, rad: a run's log.csv\n"
+      "is one), one row per pose in the order visited. Without qw,qx,qy,qz columns: the\n"
+      "redundancy procedure (the poses unknown); with them: the fixture procedure (each\n"
+      "row's jig pose, --jig-std-deg its accuracy). Readings are weighted by the realistic\n"
+      "sensors' std. Output: an identified-geometry YAML (the geometry file's keys plus\n"
+      "`identified`: offsets, harmonics, plays, leg errors, each parameter's std, their\n"
+      "correlations), which --geometry takes (spmtwin fkm then corrects its readings and\n"
+      "reads them through the identified legs); parameters the data cannot separate are\n"
+      "reported unobservable and kept nominal (or, with --leg-tolerance-deg, held by the\n"
+      "tolerance). Exit 2 for a malformed file, a NaN reading, too few poses, an unknown\n"
+      "parameter or an identified value no device of this kind has.");
   calibrate->add_option("--in", calibrate_options->in, "Bench CSV (default: standard input)");
   calibrate->add_option("--out", calibrate_options->out,
                         "Identified-geometry YAML (default: standard output)");

@@ -379,6 +379,8 @@ void TeleopController::RenderFeedback(const ControlTick& tick, const kin::FkmRes
   const double scale = options_.haptics.feedback_scale;
   const bool valid = kin::HasValue(fkm.status);
   const double slider_m = master_binding_.Slider(tick.data);
+  // The paper's J = A^-1 B of the nominal device at the orientation read (through the
+  // identified legs when calibrated: leg errors of 1e-3 rad change J by as much, relatively).
   const kin::MasterJacobian jacobian =
       valid ? kin::ComputeJacobian(geometry_, fkm.R_0E, kin::BaseAnglesOf(*joint_readings_))
             : kin::MasterJacobian{};

@@ -225,7 +225,7 @@ std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenari
   }
   kin::MasterSensorModel& sensors = *model;
   auto stage = std::make_unique<MasterSensorStage>(*master_, std::move(model), fixture_error_rad);
-  if (scenario.identification.enabled) {  // the bench procedure, then its offsets off every reading
+  if (scenario.identification.enabled) {  // the bench procedure, then its correction on every reading
     const kin::IdentificationResult result =
         kin::IdentifyOnBench(sensors, device_, scenario.identification, scenario.sensors.seed);
     if (result.status != kin::SolveStatus::kOk) {

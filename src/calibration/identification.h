@@ -17,7 +17,11 @@
 // mean square when it exceeds 1 (errors the sigmas do not describe). Parameters the data cannot
 // separate are found before the solve (column by column, in the order asked, a parameter
 // whose Jacobian column is within `observability_tolerance` of the span of those before it)
-// and reported as unobservable, kept at their nominal value, never invented.
+// and reported as unobservable, kept at their nominal value, never invented. With the legs'
+// tolerance as a prior (IdentificationOptions::leg_error_prior_std_rad) those leg errors are
+// solved under it and flagged from_prior; the a-posteriori factor then widens the prior's
+// share of the covariance too (a from_prior std can exceed the tolerance when the fit's
+// weighted RMS exceeds 1).
 #pragma once
 
 #include <optional>

@@ -50,8 +50,11 @@ int PlayDirection::Update(double reading) {
 }
 
 double PlayThreshold(double reading_std_rad) {
-  return std::max(6.0 * reading_std_rad, 1e-6);
+  return std::isfinite(reading_std_rad) ? std::max(6.0 * reading_std_rad, 1e-6) : 1e-6;
 }
+
+PlayDirection::PlayDirection(double threshold_rad)
+    : threshold_(std::isfinite(threshold_rad) ? std::max(threshold_rad, 0.0) : 1e-6) {}
 
 ReadingCorrector::ReadingCorrector(const JointCorrection& correction,
                                    const MasterJointArray& reading_std_rad)

@@ -30,7 +30,8 @@ struct JointCorrection {
 class PlayDirection {
  public:
   PlayDirection() = default;
-  explicit PlayDirection(double threshold_rad) : threshold_(threshold_rad) {}
+  // A threshold below 0 is 0; a non-finite one 1e-6 rad.
+  explicit PlayDirection(double threshold_rad);
   // The direction after this reading (a non-finite reading changes nothing).
   int Update(double reading_rad);
   int direction() const { return direction_; }
@@ -60,8 +61,10 @@ class ReadingCorrector {
 };
 
 // The play threshold of a joint whose readings have this std (rad): 6 std's, at least 1e-6
-// (4 turn on noise and quantisation ~7 times more often while the link is still; with the
-// realistic sensors a still link still reads as turning about once a second).
+// (1e-6 for a non-finite std). 4 turn on noise and quantisation ~7 times more often while
+// the link is still; with the realistic sensors a still link still reads as turning about
+// once a second. On the paper's elbow sensor the threshold (0.24 deg) exceeds the play
+// (0.16 deg): for that much travel after each reversal the correction is off by the play.
 double PlayThreshold(double reading_std_rad);
 
 }  // namespace spmtwin::kin

@@ -100,6 +100,8 @@ const MethodRow& RowOf(FkmMethod method) { return kMethods[static_cast<std::size
 constexpr double kModelNewtonTolerance = 1e-12;
 constexpr double kModelPassTolerance = 1e-10;
 constexpr int kMaxModelPasses = 12;
+// The farthest the passes may take the answer from their start (rad).
+constexpr double kModelMaxTravel = 0.05;
 
 // What the model's legs change in the readings of `inputs` at R: h_model(R) - h_nominal(R).
 bool ModelReadingShift(const AsBuiltDevice& model, const Eigen::Matrix3d& R_0E,
@@ -154,6 +156,69 @@ static_assert(
     }(),
     "kMethods must list the methods in the order of FkmMethod");
 
+// The method's answer `result` on the nominal device, read through the model instead
+// (ModelReading).
+FkmResult ThroughModel(SolverState& state, FkmMethod method, const MasterJointAngles& q,
+                       FkmResult result) {
+  const AsBuiltDevice& model = *state.model;
+  const MethodRow& row = RowOf(method);
+  const std::span<const MasterJoint> inputs = FkmInputs(method, state.options.serial_leg);
+  // A seed the model's readings agree with: the classic closed form (no tracking) and Newton
+  // on the model's base equations, for when the method's own first answer failed on
+  // readings the nominal device cannot give.
+  const auto classic_on_model = [&](Eigen::Matrix3d& R_0E) {
+    const ClassicFkmResult classic = ClassicFkm(state.geometry, BaseAnglesOf(q), std::nullopt, state.options.fkm);
+    if (!HasValue(classic.status)) return false;
+    R_0E = classic.R_0E;
+    return NewtonOnModel(model, q, FkmInputs(FkmMethod::kClassic), R_0E) == SolveStatus::kOk;
+  };
+  if (row.through_model == ModelReading::kNewton) {
+    if (!HasValue(result.status)) return result;
+    const SolveStatus status = NewtonOnModel(model, q, inputs, result.R_0E);
+    if (status != SolveStatus::kOk) return FailedFkmResult(status);
+  } else {  // kReadingShift: the fixed point of q - (h_model(R) - h_nominal(R))
+    const FkmResult first = result;
+    Eigen::Matrix3d R_0E = result.R_0E;
+    if (!HasValue(result.status) && !classic_on_model(R_0E)) return result;
+    const Eigen::Matrix3d start = R_0E;
+    for (int pass = 0;; ++pass) {
+      if (pass == kMaxModelPasses) return FailedFkmResult(SolveStatus::kNoRealRoot);
+      MasterJointArray shift{};
+      if (!ModelReadingShift(model, R_0E, inputs, shift))
+        return FailedFkmResult(SolveStatus::kUnreachable);  // the model's legs cannot get there
+      MasterJointArray shifted = ToArray(q);
+      for (MasterJoint joint : inputs) shifted[Index(joint)] -= shift[Index(joint)];
+      result = row.solve(state, FromArray(shifted));
+      if (!HasValue(result.status)) return HasValue(first.status) ? FailedFkmResult(result.status) : first;
+      // The model moves the answer by its leg errors, ~1e-3 rad: a pass that goes far took
+      // another root of the closed form.
+      if (RotationAngleBetween(start, result.R_0E) > kModelMaxTravel)
+        return FailedFkmResult(SolveStatus::kNoRealRoot);
+      const bool converged = RotationAngleBetween(R_0E, result.R_0E) < kModelPassTolerance;
+      R_0E = result.R_0E;
+      if (converged) break;
+    }
+  }
+  // Leg B's angles and the largest residual through the model at the answer (the closed
+  // form's were the nominal device's); the conditioning stays the closed form's.
+  MasterJointArray used{};
+  for (MasterJoint joint : inputs) used[Index(joint)] = 1.0;
+  for (MasterJoint joint : {MasterJoint::k1B, MasterJoint::k2B, MasterJoint::k3B}) used[Index(joint)] = 1.0;
+  FusedMeasurement at;
+  if (!FusedMeasurementAtPerLeg(model.leg(Leg::kA), model.leg(Leg::kB), model.leg(Leg::kC),
+                                result.R_0E, used, at))
+    return FailedFkmResult(SolveStatus::kUnreachable);
+  const std::size_t b = Index(MasterJoint::k1B);
+  result.chain_angles = {at.h[b], at.h[b + 1], at.h[b + 2]};
+  const MasterJointArray readings = ToArray(q);
+  result.residual = 0.0;
+  for (MasterJoint joint : inputs) {
+    const std::size_t j = Index(joint);
+    result.residual = std::max(result.residual, std::abs(WrapAngle(readings[j] - at.h[j])));
+  }
+  return result;
+}
+
 }  // namespace
 
 std::span<const FkmMethod> AllFkmMethods() { return kAllMethods; }
@@ -200,33 +265,8 @@ FkmResult FkmSolver::Solve(const MasterJointAngles& q) {
   fell_back_ = false;
   const MethodRow& row = RowOf(method_);
   FkmResult result = row.solve(state, q);
-  if (model_ != nullptr && row.through_model == ModelReading::kNewton && HasValue(result.status)) {
-    const SolveStatus status =
-        NewtonOnModel(*model_, q, FkmInputs(method_, options_.serial_leg), result.R_0E);
-    if (status != SolveStatus::kOk) result = FailedFkmResult(status);
-  }
-  if (model_ != nullptr && row.through_model == ModelReading::kReadingShift) {
-    const std::span<const MasterJoint> inputs = FkmInputs(method_, options_.serial_leg);
-    const bool fell_back = fell_back_;
-    for (int pass = 0; HasValue(result.status); ++pass) {
-      if (pass == kMaxModelPasses) {  // not converged: the model is too far from nominal here
-        result = FailedFkmResult(SolveStatus::kNoRealRoot);
-        break;
-      }
-      MasterJointArray shift{};
-      if (!ModelReadingShift(*model_, result.R_0E, inputs, shift)) {
-        result = FailedFkmResult(SolveStatus::kUnreachable);  // the model's legs cannot get there
-        break;
-      }
-      MasterJointArray shifted = ToArray(q);
-      for (MasterJoint joint : inputs) shifted[Index(joint)] -= shift[Index(joint)];
-      const Eigen::Matrix3d before = result.R_0E;
-      result = row.solve(state, FromArray(shifted));
-      if (HasValue(result.status) && RotationAngleBetween(before, result.R_0E) < kModelPassTolerance)
-        break;
-    }
-    fell_back_ = fell_back_ || fell_back;
-  }
+  if (model_ != nullptr && row.through_model != ModelReading::kItself)
+    result = ThroughModel(state, method_, q, result);
   before_previous_ = previous_;
   previous_ = result;
   return previous_;
