@@ -1,6 +1,8 @@
 // Python bindings (pybind11, numpy arrays in and out): `import spmtwin`.
 //   g = spmtwin.Geometry()                      the default device (docs/CONVENTIONS.md)
-//   g = spmtwin.Geometry.from_file("dev.yaml")  a geometry file
+//   g = spmtwin.Geometry.from_file("dev.yaml")  a geometry file; an identified one (spmtwin
+//                                               calibrate) also corrects fkm's readings and
+//                                               reads them through its legs (g.identified)
 //   q, status = spmtwin.ikm(g, quaternions)     N x 4 (w, x, y, z) -> N x 11 model angles
 //                                               (status: int8 codes, spmtwin.STATUS[code] the name)
 //   quat, status = spmtwin.fkm(g, "classic", joints, track=False)   N x 11 -> N x 4
@@ -19,6 +21,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -31,20 +34,37 @@
 
 #include "io/csv_table.h"
 #include "io/geometry_file.h"
+#include "io/identified_file.h"
 #include "io/input_error.h"
 #include "sim/control_loop.h"
 #include "sim/runner/scenario_runner.h"
 #include "sim/runner/stepped_twin.h"
+#include "src/calibration/joint_correction.h"
 #include "src/core/joint_angles.h"
 #include "src/fkm/fkm_solver.h"
 #include "src/master/master_ikm.h"
 #include "src/master/master_jacobian.h"
 #include "src/math/rotation.h"
+#include "src/sensors/sensor_model.h"
 
 namespace py = pybind11;
 using spmtwin::kin::MasterGeometry;
 
 namespace {
+
+// spmtwin.Geometry: the nominal geometry and, from an identified file, the correction of the
+// readings and the device with the identified leg errors (what spmtwin fkm --geometry does).
+struct PyGeometry {
+  MasterGeometry geometry;
+  spmtwin::io::IdentifiedCalibration identified;
+  std::shared_ptr<const spmtwin::kin::AsBuiltDevice> model;  // nominal, or with the leg errors
+};
+
+PyGeometry MakeGeometry(const MasterGeometry& geometry,
+                        const spmtwin::io::IdentifiedCalibration& identified = {}) {
+  return {geometry, identified,
+          std::make_shared<const spmtwin::kin::AsBuiltDevice>(geometry, identified.leg_errors)};
+}
 
 using Array = py::array_t<double, py::array::c_style>;
 
@@ -87,15 +107,17 @@ py::array_t<std::int8_t> Statuses(const std::vector<spmtwin::kin::SolveStatus>& 
   return out;
 }
 
-MasterGeometry GeometryFromFile(const std::string& path) {
+PyGeometry GeometryFromFile(const std::string& path) {
   try {
-    return spmtwin::io::LoadMasterGeometry(path);
+    return MakeGeometry(spmtwin::io::LoadMasterGeometry(path),
+                        spmtwin::io::LoadIdentifiedCalibration(path));
   } catch (const std::exception& error) {
     throw py::value_error(error.what());
   }
 }
 
-py::tuple Ikm(const MasterGeometry& geometry, const py::object& quaternions) {
+py::tuple Ikm(const PyGeometry& g, const py::object& quaternions) {
+  const MasterGeometry& geometry = g.geometry;
   const Array q = Matrix(quaternions, "quaternions", 4);
   const py::ssize_t n = q.shape(0);
   Array joints({n, static_cast<py::ssize_t>(spmtwin::kin::kMasterJointCount)});
@@ -113,7 +135,7 @@ py::tuple Ikm(const MasterGeometry& geometry, const py::object& quaternions) {
   return py::make_tuple(joints, Statuses(statuses));
 }
 
-py::tuple Fkm(const MasterGeometry& geometry, const std::string& method_name,
+py::tuple Fkm(const PyGeometry& geometry, const std::string& method_name,
               const py::object& joints, bool track, bool covariance) {
   const std::optional<spmtwin::kin::FkmMethod> method = spmtwin::kin::ParseFkmMethod(method_name);
   if (covariance && method != spmtwin::kin::FkmMethod::kFused)
@@ -126,7 +148,15 @@ py::tuple Fkm(const MasterGeometry& geometry, const std::string& method_name,
   const py::ssize_t n = q.shape(0);
   spmtwin::kin::FkmSolverOptions options;
   options.tracking = track;
-  spmtwin::kin::FkmSolver solver(geometry, *method, options);
+  spmtwin::kin::FkmSolver solver(*geometry.model, *method, options);
+  // An identified geometry's correction, the rows read as a time series (the plays'
+  // directions from their order; thresholds from the realistic sensors' reading std).
+  const spmtwin::kin::MasterSensorSpec realistic = spmtwin::kin::RealisticMasterSensors(1);
+  spmtwin::kin::MasterJointArray reading_std{};
+  for (std::size_t j = 0; j < reading_std.size(); ++j)
+    reading_std[j] = spmtwin::kin::ReadingStd(realistic.joints[j]);
+  spmtwin::kin::ReadingCorrector corrector(geometry.identified.correction, reading_std);
+  const bool identified = geometry.identified.present;  // else nothing to correct: no cost
   // Only the method's own inputs are read (the other columns may hold anything finite).
   const std::span<const spmtwin::kin::MasterJoint> inputs = spmtwin::kin::FkmInputs(*method);
   Array quaternions({n, py::ssize_t{4}});
@@ -144,7 +174,8 @@ py::tuple Fkm(const MasterGeometry& geometry, const std::string& method_name,
         const std::size_t j = spmtwin::kin::Index(joint);
         a[j] = in[i * columns + static_cast<py::ssize_t>(j)];
       }
-      const spmtwin::kin::FkmResult r = solver.Solve(spmtwin::kin::FromArray(a));
+      const spmtwin::kin::FkmResult r =
+          solver.Solve(spmtwin::kin::FromArray(identified ? corrector.Correct(a) : a));
       status[i] = static_cast<std::int8_t>(r.status);
       double* row = out + 4 * i;
       if (spmtwin::kin::HasValue(r.status)) {
@@ -163,7 +194,8 @@ py::tuple Fkm(const MasterGeometry& geometry, const std::string& method_name,
   return py::make_tuple(quaternions, codes);
 }
 
-py::tuple Jacobian(const MasterGeometry& geometry, const py::object& quaternions) {
+py::tuple Jacobian(const PyGeometry& g, const py::object& quaternions) {
+  const MasterGeometry& geometry = g.geometry;
   const Array q = Matrix(quaternions, "quaternions", 4);
   const py::ssize_t n = q.shape(0);
   Array jacobians({n, py::ssize_t{3}, py::ssize_t{3}});
@@ -349,11 +381,17 @@ PYBIND11_MODULE(spmtwin, m) {
     names.append(std::string(spmtwin::kin::ToString(status)));
   }
   m.attr("STATUS") = names;
-  py::class_<MasterGeometry>(m, "Geometry", "The master's geometry (validated)")
-      .def(py::init([] { return MasterGeometry::Default(); }), "The default device")
+  py::class_<PyGeometry>(m, "Geometry", "The master's geometry (validated)")
+      .def(py::init([] { return MakeGeometry(MasterGeometry::Default()); }), "The default device")
       .def_static("from_file", &GeometryFromFile, py::arg("path"),
-                  "A geometry YAML file (ValueError naming the file, line and key if bad)")
-      .def_property_readonly("home_joints", [](const MasterGeometry& g) {
+                  "A geometry YAML file (ValueError naming the file, line and key if bad); an "
+                  "identified one (spmtwin calibrate) also corrects fkm's readings (offsets, "
+                  "harmonics, plays: rows in time order) and reads them through its legs")
+      .def_property_readonly(
+          "identified", [](const PyGeometry& g) { return g.identified.present; },
+          "The file had an `identified` section")
+      .def_property_readonly("home_joints", [](const PyGeometry& pg) {
+        const MasterGeometry& g = pg.geometry;
         const spmtwin::kin::MasterJointArray a = spmtwin::kin::ToArray(g.home_joint_angles());
         Array out({static_cast<py::ssize_t>(a.size())});
         for (std::size_t i = 0; i < a.size(); ++i)

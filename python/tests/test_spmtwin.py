@@ -99,6 +99,43 @@ def test_fkm_equals_the_command_line_to_1e_12():
     assert np.max(angle_between(solved, from_cli)) < 1e-12
 
 
+def test_an_identified_geometry_reads_as_the_command_line_does(tmp_path):
+    """An identified file (offsets, a play, leg errors written by hand, as spmtwin calibrate
+    writes them): fkm corrects the rows and reads them through the identified legs, as
+    `spmtwin fkm --geometry` does, to 1e-12; the nominal reading of the same rows differs."""
+    cli = os.environ.get("SPMTWIN_CLI")
+    if cli is None:
+        pytest.fail("SPMTWIN_CLI is not set (ctest sets it to the spmtwin program)")
+    nominal_file = os.path.join(SOURCE, "models", "master_default.yaml")
+    identified = tmp_path / "identified.yaml"
+    identified.write_text(open(nominal_file).read() + (
+        "identified:\n"
+        "  joint_offsets_rad: {t1A: 0.002, t2B: -0.003}\n"
+        "  joint_harmonics_rad: {t2B: {cos: 0.01, sin: -0.005}}\n"
+        "  joint_plays_rad: {t2B: 0.0025}\n"
+        "  leg_errors_rad: {B: {alpha: 0.0015}, C: {beta: -0.001}}\n"))
+    geometry = spmtwin.Geometry.from_file(str(identified))
+    assert geometry.identified and not spmtwin.Geometry.from_file(nominal_file).identified
+    quats, _, _ = reference()
+    joints, _ = spmtwin.ikm(spmtwin.Geometry(), quats)
+    bench = tmp_path / "rows.csv"
+    with open(bench, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(spmtwin.JOINTS)
+        w.writerows(joints.tolist())
+    for method in ("classic", "improved", "serial", "fused"):
+        solved, status = spmtwin.fkm(geometry, method, joints)
+        assert np.all(status == OK), names(status)
+        out = subprocess.run([cli, "fkm", "--method", method, "--geometry", str(identified),
+                              "--in", str(bench)], capture_output=True, text=True,
+                             check=True).stdout.splitlines()
+        from_cli = np.array([[float(r[k]) for k in ("qw", "qx", "qy", "qz")]
+                             for r in csv.DictReader(out)])
+        assert np.max(angle_between(solved, from_cli)) < 1e-12, method
+        nominal, _ = spmtwin.fkm(spmtwin.Geometry(), method, joints)
+        assert np.max(angle_between(solved, nominal)) > 1e-4, method
+
+
 def test_jacobian_and_dexterity_match_the_reference():
     quats, _, dexterity = reference()
     J, eta, status = spmtwin.jacobian(spmtwin.Geometry(), quats)
