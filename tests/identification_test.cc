@@ -10,6 +10,7 @@
 
 #include "src/calibration/identification.h"
 #include "src/fkm/fused_fkm.h"
+#include "src/fkm/serial_fkm.h"
 #include "src/master/workspace.h"
 #include "src/math/rotation.h"
 #include "tests/test_support.h"
@@ -250,6 +251,47 @@ TEST(Identification, TheLegsToleranceHoldsWhatTheDataCannotSee) {
   };
   EXPECT_LE(leg_norm(held.errors), leg_norm(truth) * (1.0 + 1e-6));
   RecordProperty("rms_weighted_residual", testing::Scientific(held.rms_weighted_residual));
+}
+
+// The redundancy procedure's bias on Table 2's phi is the gauge and nothing else: on a
+// device whose four gauge parameters (those flagged: A.gamma, A.zeta, C.gamma, C.eta after
+// the rest) happen to be exact, the identified device reads the pinned experiment's poses
+// (phi = 0, tilt 5-30 deg) exactly through leg B; on one where they are not, it does not.
+TEST(Identification, TheRedundancyProceduresPhiBiasIsTheGauge) {
+  const double tolerance = 0.04 * kDegToRad;
+  std::vector<std::string> asked = kOffsets;
+  for (const char* leg : {"B", "C"}) {
+    for (const LegErrorAngle& angle : kLegErrorAngles) asked.push_back(std::string(leg) + "." + angle.name);
+  }
+  asked.insert(asked.end(), {"A.gamma", "A.zeta"});
+  const auto phi_bias_deg = [&](const AsBuiltErrors& truth) {
+    const AsBuiltDevice device(Nominal(), truth);
+    const IdentificationResult r = Identify(Nominal(), Simulate(device, SomeOffsets(), 150, 3, 0.0),
+                                            {.parameters = asked, .reading_std_rad = FiveSensors()});
+    EXPECT_EQ(r.status, SolveStatus::kOk) << r.message;
+    const AsBuiltDevice identified(Nominal(), r.errors);
+    double sum = 0.0;
+    int n = 0;
+    for (int i = 0; i < 200; ++i) {
+      const double psi = 2.0 * kPi * i / 200.0, theta = (5.0 + 25.0 * (i % 7) / 6.0) * kDegToRad;
+      const MasterJointAngles q = *DeviceReadings(device, SomeOffsets(), RotationFromEuler({psi, theta, 0.0}));
+      const std::size_t b = Index(J::k1B);
+      const MasterJointArray a = ToArray(q);
+      const RrrLegAngles leg_B{r.correction.ShaftOf(b, a[b]), r.correction.ShaftOf(b + 1, a[b + 1]),
+                               r.correction.ShaftOf(b + 2, a[b + 2])};
+      sum += EulerFromRotation(SerialFkm(identified.leg(Leg::kB), leg_B).R_0E).phi;
+      ++n;
+    }
+    return std::abs(sum / n) / kDegToRad;
+  };
+  AsBuiltErrors errors = DrawAsBuiltErrors({.angle_std_rad = tolerance}, 2);
+  const double with_gauge = phi_bias_deg(errors);
+  errors.A.gamma_rad = errors.A.zeta_rad = errors.C.gamma_rad = errors.C.eta_rad = 0.0;
+  const double gauge_exact = phi_bias_deg(errors);
+  EXPECT_LT(gauge_exact, 1e-6);
+  EXPECT_GT(with_gauge, 1e-3);
+  RecordProperty("phi_bias_deg_gauge_unknown", testing::Scientific(with_gauge));
+  RecordProperty("phi_bias_deg_gauge_exact", testing::Scientific(gauge_exact));
 }
 
 TEST(Identification, BadDataIsRefusedWithAMessage) {
