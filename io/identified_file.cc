@@ -72,6 +72,16 @@ IdentifiedCalibration LoadIdentifiedCalibration(const std::string& path) {
   return calibration;
 }
 
+kin::AsBuiltDevice IdentifiedDevice(const kin::MasterGeometry& nominal,
+                                    const IdentifiedCalibration& calibration,
+                                    const std::string& path) {
+  try {
+    return kin::AsBuiltDevice(nominal, calibration.leg_errors);
+  } catch (const kin::GeometryError& error) {
+    throw InputError(fmt::format("{}: identified: leg_errors_rad: {}", path, error.what()));
+  }
+}
+
 std::string IdentifiedValueProblem(const kin::IdentificationResult& r) {
   const kin::JointCorrection& c = r.correction;
   for (std::size_t j = 0; j < kin::kMasterJointCount; ++j) {

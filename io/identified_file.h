@@ -34,6 +34,13 @@ std::string IdentifiedValueProblem(const kin::IdentificationResult& result);
 // naming file, line and key for a malformed section.
 IdentifiedCalibration LoadIdentifiedCalibration(const std::string& path);
 
+// The device an identified file describes: `nominal` with its leg errors (the nominal device
+// itself when it has none). Throws InputError naming `path` and the key when those errors
+// make no device.
+kin::AsBuiltDevice IdentifiedDevice(const kin::MasterGeometry& nominal,
+                                    const IdentifiedCalibration& calibration,
+                                    const std::string& path);
+
 // The identified-geometry YAML for `result` around `nominal`, with `source` (what it was
 // identified from) in its header.
 std::string IdentifiedGeometryYaml(const kin::MasterGeometryParams& nominal,

@@ -61,9 +61,11 @@ struct PyGeometry {
 };
 
 PyGeometry MakeGeometry(const MasterGeometry& geometry,
-                        const spmtwin::io::IdentifiedCalibration& identified = {}) {
+                        const spmtwin::io::IdentifiedCalibration& identified = {},
+                        const std::string& path = "") {
   return {geometry, identified,
-          std::make_shared<const spmtwin::kin::AsBuiltDevice>(geometry, identified.leg_errors)};
+          std::make_shared<const spmtwin::kin::AsBuiltDevice>(
+              spmtwin::io::IdentifiedDevice(geometry, identified, path))};
 }
 
 using Array = py::array_t<double, py::array::c_style>;
@@ -110,7 +112,7 @@ py::array_t<std::int8_t> Statuses(const std::vector<spmtwin::kin::SolveStatus>& 
 PyGeometry GeometryFromFile(const std::string& path) {
   try {
     return MakeGeometry(spmtwin::io::LoadMasterGeometry(path),
-                        spmtwin::io::LoadIdentifiedCalibration(path));
+                        spmtwin::io::LoadIdentifiedCalibration(path), path);
   } catch (const std::exception& error) {
     throw py::value_error(error.what());
   }
@@ -151,11 +153,8 @@ py::tuple Fkm(const PyGeometry& geometry, const std::string& method_name,
   spmtwin::kin::FkmSolver solver(*geometry.model, *method, options);
   // An identified geometry's correction, the rows read as a time series (the plays'
   // directions from their order; thresholds from the realistic sensors' reading std).
-  const spmtwin::kin::MasterSensorSpec realistic = spmtwin::kin::RealisticMasterSensors(1);
-  spmtwin::kin::MasterJointArray reading_std{};
-  for (std::size_t j = 0; j < reading_std.size(); ++j)
-    reading_std[j] = spmtwin::kin::ReadingStd(realistic.joints[j]);
-  spmtwin::kin::ReadingCorrector corrector(geometry.identified.correction, reading_std);
+  spmtwin::kin::ReadingCorrector corrector(geometry.identified.correction,
+                                           spmtwin::kin::RealisticReadingStds());
   const bool identified = geometry.identified.present;  // else nothing to correct: no cost
   // Only the method's own inputs are read (the other columns may hold anything finite).
   const std::span<const spmtwin::kin::MasterJoint> inputs = spmtwin::kin::FkmInputs(*method);

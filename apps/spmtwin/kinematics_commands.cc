@@ -60,22 +60,11 @@ int RunFkm(const FkmCommandOptions& options) {
   solver_options.tracking = options.track;
   solver_options.serial_leg = options.leg == "C" ? kin::Leg::kC : kin::Leg::kB;
   // ... and its legs' errors make the device the readings are read through.
-  const kin::AsBuiltDevice model = [&] {
-    try {
-      return kin::AsBuiltDevice(geometry, identified.leg_errors);
-    } catch (const kin::GeometryError& error) {
-      throw io::InputError(fmt::format("{}: identified: leg_errors_rad: {}", options.geometry,
-                                       error.what()));
-    }
-  }();
+  const kin::AsBuiltDevice model = io::IdentifiedDevice(geometry, identified, options.geometry);
   kin::FkmSolver solver(model, method, solver_options);
   // The rows are a time series: a play's direction is read from their order (the realistic
   // sensors' reading std sets its threshold).
-  const kin::MasterSensorSpec realistic = kin::RealisticMasterSensors(1);
-  kin::MasterJointArray reading_std_rad{};
-  for (std::size_t j = 0; j < kin::kMasterJointCount; ++j)
-    reading_std_rad[j] = kin::ReadingStd(realistic.joints[j]);
-  kin::ReadingCorrector corrector(identified.correction, reading_std_rad);
+  kin::ReadingCorrector corrector(identified.correction, kin::RealisticReadingStds());
   InputStream input(options.in);
   io::CsvReader reader(input.stream(), input.name());
   const int id_column = reader.Column("id");
@@ -141,7 +130,7 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   InputStream input(options.in);
   io::CsvReader reader(input.stream(), input.name());
   // The sensed joints: the columns present (leg A's passive joints are never used).
-  const kin::MasterSensorSpec realistic = kin::RealisticMasterSensors(1);
+  const kin::MasterJointArray realistic_std_rad = kin::RealisticReadingStds();
   kin::IdentificationOptions id;
   std::vector<std::pair<std::size_t, int>> columns;
   for (kin::MasterJoint joint : {kin::MasterJoint::k1A, kin::MasterJoint::k1B, kin::MasterJoint::k2B,
@@ -151,7 +140,7 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
     const int column = reader.Column(kin::kMasterJointColumns[j]);
     if (column < 0) continue;
     columns.emplace_back(j, column);
-    id.reading_std_rad[j] = kin::ReadingStd(realistic.joints[j]);
+    id.reading_std_rad[j] = realistic_std_rad[j];
   }
   for (const char* needed : {"t1B", "t2B", "t3B"}) reader.RequireColumn(needed);
   const int qw = reader.Column("qw"), qx = reader.Column("qx"), qy = reader.Column("qy"),
@@ -360,7 +349,8 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
   calibrate->add_option("--parameters", calibrate_options->parameters,
                         "Comma-separated, of: offset_t1A, offset_t1B, offset_t2B, offset_t3B, "
                         "offset_t1C, offset_t2C, offset_t3C, harmonic_<joint>.cos and .sin (an "
-                        "encoder's once-per-revolution error), B.alpha, B.beta, B.gamma, B.beta1, "
+                        "encoder's once-per-revolution error), backlash_<joint> (the play "
+                        "between link and sensor), B.alpha, B.beta, B.gamma, B.beta1, "
                         "B.eta, B.zeta (C.* too), A.gamma, A.zeta (default: the sensed joints' "
                         "offsets)");
   calibrate->add_option("--jig-std-deg", calibrate_options->jig_std_deg,

@@ -34,6 +34,19 @@ def reference():
     return quats, joints, dexterity
 
 
+def cli_rows(*args):
+    """The rows (dicts) of the CSV that `spmtwin ARGS...` writes to standard output."""
+    cli = os.environ.get("SPMTWIN_CLI")
+    if cli is None:
+        pytest.fail("SPMTWIN_CLI is not set (ctest sets it to the spmtwin program)")
+    out = subprocess.run([cli, *args], capture_output=True, text=True, check=True).stdout
+    return list(csv.DictReader(out.splitlines()))
+
+
+def quaternions_of(rows):
+    return np.array([[float(r[k]) for k in ("qw", "qx", "qy", "qz")] for r in rows])
+
+
 def angle_between(q1, q2):
     """The rotation angle between rows of unit quaternions, robust near 0 (atan2, not acos)."""
     q1 = q1 / np.linalg.norm(q1, axis=1, keepdims=True)
@@ -72,12 +85,7 @@ def test_the_fused_covariance_comes_with_its_pose_and_is_the_command_lines():
     assert np.all(np.linalg.eigvalsh(cov) > 0.0)           # positive definite
     with pytest.raises(ValueError, match="covariance: only the fused method"):
         spmtwin.fkm(geometry, "classic", joints, covariance=True)
-    cli = os.environ.get("SPMTWIN_CLI")
-    if cli is None:
-        pytest.fail("SPMTWIN_CLI is not set (ctest sets it to the spmtwin program)")
-    out = subprocess.run([cli, "fkm", "--method", "fused", "--details", "--in", POSES],
-                         capture_output=True, text=True, check=True).stdout.splitlines()
-    rows = list(csv.DictReader(out))
+    rows = cli_rows("fkm", "--method", "fused", "--details", "--in", POSES)
     from_cli = np.array([[float(r[k]) for k in ("cov_xx", "cov_xy", "cov_xz", "cov_yy", "cov_yz",
                                                 "cov_zz")] for r in rows])
     ours = cov[:, [0, 0, 0, 1, 1, 2], [0, 1, 2, 1, 2, 2]]
@@ -89,13 +97,7 @@ def test_fkm_equals_the_command_line_to_1e_12():
     geometry = spmtwin.Geometry()
     joints, _ = spmtwin.ikm(geometry, quats)
     solved, _ = spmtwin.fkm(geometry, "classic", joints, track=True)
-    cli = os.environ.get("SPMTWIN_CLI")
-    if cli is None:
-        pytest.fail("SPMTWIN_CLI is not set (ctest sets it to the spmtwin program)")
-    out = subprocess.run([cli, "fkm", "--method", "classic", "--track", "--in", POSES],
-                         capture_output=True, text=True, check=True).stdout.splitlines()
-    rows = list(csv.DictReader(out))
-    from_cli = np.array([[float(r[k]) for k in ("qw", "qx", "qy", "qz")] for r in rows])
+    from_cli = quaternions_of(cli_rows("fkm", "--method", "classic", "--track", "--in", POSES))
     assert np.max(angle_between(solved, from_cli)) < 1e-12
 
 
@@ -103,9 +105,6 @@ def test_an_identified_geometry_reads_as_the_command_line_does(tmp_path):
     """An identified file (offsets, a play, leg errors written by hand, as spmtwin calibrate
     writes them): fkm corrects the rows and reads them through the identified legs, as
     `spmtwin fkm --geometry` does, to 1e-12; the nominal reading of the same rows differs."""
-    cli = os.environ.get("SPMTWIN_CLI")
-    if cli is None:
-        pytest.fail("SPMTWIN_CLI is not set (ctest sets it to the spmtwin program)")
     nominal_file = os.path.join(SOURCE, "models", "master_default.yaml")
     identified = tmp_path / "identified.yaml"
     identified.write_text(open(nominal_file).read() + (
@@ -126,11 +125,8 @@ def test_an_identified_geometry_reads_as_the_command_line_does(tmp_path):
     for method in ("classic", "improved", "serial", "fused"):
         solved, status = spmtwin.fkm(geometry, method, joints)
         assert np.all(status == OK), names(status)
-        out = subprocess.run([cli, "fkm", "--method", method, "--geometry", str(identified),
-                              "--in", str(bench)], capture_output=True, text=True,
-                             check=True).stdout.splitlines()
-        from_cli = np.array([[float(r[k]) for k in ("qw", "qx", "qy", "qz")]
-                             for r in csv.DictReader(out)])
+        from_cli = quaternions_of(cli_rows("fkm", "--method", method, "--geometry",
+                                           str(identified), "--in", str(bench)))
         assert np.max(angle_between(solved, from_cli)) < 1e-12, method
         nominal, _ = spmtwin.fkm(spmtwin.Geometry(), method, joints)
         assert np.max(angle_between(solved, nominal)) > 1e-4, method

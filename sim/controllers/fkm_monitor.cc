@@ -60,7 +60,7 @@ FkmMonitorOptions ParseFkmMonitorParams(ControllerParams& params,
     params.Fail("phi_min_theta_deg", "must be in [0, 90] deg");
   options.phi_min_theta_rad = min_theta_deg * kin::kDegToRad;
   // The fused method's joints, each weighted by its sensor's random error.
-  const kin::MasterSensorSpec realistic = kin::RealisticMasterSensors(1);
+  const kin::MasterJointArray realistic_std_rad = kin::RealisticReadingStds();
   std::vector<std::string> fused_names = params.Strings("fused_joints");
   if (!params.Has("fused_joints")) fused_names = {"t1A", "t1B", "t1C", "t2B", "t3B"};
   options.fused.reading_std_rad.fill(0.0);
@@ -78,7 +78,7 @@ FkmMonitorOptions ParseFkmMonitorParams(ControllerParams& params,
       params.Fail("fused_joints", "'" + name + "' is listed twice");
     const double sensed = reading_std_rad != nullptr ? (*reading_std_rad)[j] : 0.0;
     options.fused.reading_std_rad[j] =
-        sensed > 0.0 ? sensed : kin::ReadingStd(realistic.joints[j]);
+        sensed > 0.0 ? sensed : realistic_std_rad[j];
   }
   if (fused_names.size() < 3) params.Fail("fused_joints", "needs at least 3 joints");
   return options;

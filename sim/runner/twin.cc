@@ -212,8 +212,7 @@ Twin::~Twin() = default;
 
 std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenario) {
   if (!scenario.sensors_enabled) return std::make_unique<MasterSensorStage>(*master_, nullptr);
-  for (std::size_t j = 0; j < kin::kMasterJointCount; ++j)
-    reading_std_rad_[j] = kin::ReadingStd(scenario.sensors.joints[j]);
+  reading_std_rad_ = kin::ReadingStds(scenario.sensors);
   auto model = std::make_unique<kin::MasterSensorModel>(scenario.sensors);
   double fixture_error_rad = 0.0;
   if (scenario.calibration.enabled) {

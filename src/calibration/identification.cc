@@ -139,8 +139,7 @@ class ReducedProblem {
     for (std::size_t i = 0; i < data_.readings.size(); ++i) {
       if (!FitPose(*device, correction, i)) return false;
       FusedMeasurement at;
-      if (!FusedMeasurementAtPerLeg(device->leg(Leg::kA), device->leg(Leg::kB),
-                                    device->leg(Leg::kC), poses_[i], mask_, at))
+      if (!FusedMeasurementAt(*device, poses_[i], mask_, at))
         return false;
       const MasterJointArray q = ToArray(data_.readings[i]);
       for (std::size_t j : used_)
@@ -181,8 +180,7 @@ class ReducedProblem {
     }
     for (int it = 0; it < 12; ++it) {
       FusedMeasurement at;
-      if (!FusedMeasurementAtPerLeg(device.leg(Leg::kA), device.leg(Leg::kB),
-                                    device.leg(Leg::kC), R, mask_, at))
+      if (!FusedMeasurementAt(device, R, mask_, at))
         return false;
       Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
       Eigen::Vector3d b = Eigen::Vector3d::Zero();

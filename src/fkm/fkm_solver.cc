@@ -103,14 +103,19 @@ constexpr int kMaxModelPasses = 12;
 // The farthest the passes may take the answer from their start (rad).
 constexpr double kModelMaxTravel = 0.05;
 
+// 1 for each of `joints`, 0 elsewhere (the measurement's `used`).
+MasterJointArray UsedMask(std::span<const MasterJoint> joints) {
+  MasterJointArray used{};
+  for (MasterJoint joint : joints) used[Index(joint)] = 1.0;
+  return used;
+}
+
 // What the model's legs change in the readings of `inputs` at R: h_model(R) - h_nominal(R).
 bool ModelReadingShift(const AsBuiltDevice& model, const Eigen::Matrix3d& R_0E,
                        std::span<const MasterJoint> inputs, MasterJointArray& shift) {
-  MasterJointArray used{};
-  for (MasterJoint joint : inputs) used[Index(joint)] = 1.0;
+  const MasterJointArray used = UsedMask(inputs);
   FusedMeasurement through_model, through_nominal;
-  if (!FusedMeasurementAtPerLeg(model.leg(Leg::kA), model.leg(Leg::kB), model.leg(Leg::kC), R_0E,
-                                used, through_model) ||
+  if (!FusedMeasurementAt(model, R_0E, used, through_model) ||
       !FusedMeasurementAt(model.nominal(), R_0E, used, through_nominal))
     return false;
   for (MasterJoint joint : inputs) {
@@ -124,13 +129,11 @@ bool ModelReadingShift(const AsBuiltDevice& model, const Eigen::Matrix3d& R_0E,
 // kUnreachable when a leg cannot reach a step's pose, kNoRealRoot when it does not converge.
 SolveStatus NewtonOnModel(const AsBuiltDevice& model, const MasterJointAngles& q,
                           std::span<const MasterJoint> inputs, Eigen::Matrix3d& R_0E) {
-  MasterJointArray used{};
-  for (MasterJoint joint : inputs) used[Index(joint)] = 1.0;
+  const MasterJointArray used = UsedMask(inputs);
   const MasterJointArray readings = ToArray(q);
   for (int step = 0; step < kMaxModelPasses; ++step) {
     FusedMeasurement at;
-    if (!FusedMeasurementAtPerLeg(model.leg(Leg::kA), model.leg(Leg::kB), model.leg(Leg::kC), R_0E,
-                                  used, at))
+    if (!FusedMeasurementAt(model, R_0E, used, at))
       return SolveStatus::kUnreachable;
     Eigen::Matrix3d H;
     Eigen::Vector3d residual;
@@ -201,12 +204,10 @@ FkmResult ThroughModel(SolverState& state, FkmMethod method, const MasterJointAn
   }
   // Leg B's angles and the largest residual through the model at the answer (the closed
   // form's were the nominal device's); the conditioning stays the closed form's.
-  MasterJointArray used{};
-  for (MasterJoint joint : inputs) used[Index(joint)] = 1.0;
+  MasterJointArray used = UsedMask(inputs);
   for (MasterJoint joint : {MasterJoint::k1B, MasterJoint::k2B, MasterJoint::k3B}) used[Index(joint)] = 1.0;
   FusedMeasurement at;
-  if (!FusedMeasurementAtPerLeg(model.leg(Leg::kA), model.leg(Leg::kB), model.leg(Leg::kC),
-                                result.R_0E, used, at))
+  if (!FusedMeasurementAt(model, result.R_0E, used, at))
     return FailedFkmResult(SolveStatus::kUnreachable);
   const std::size_t b = Index(MasterJoint::k1B);
   result.chain_angles = {at.h[b], at.h[b + 1], at.h[b + 2]};

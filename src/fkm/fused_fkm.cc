@@ -18,6 +18,14 @@ namespace {
 using J = MasterJoint;
 constexpr double kDeg = M_PI / 180.0;
 
+// Each leg's geometry (only that leg's part of each is read) and the nominal device's.
+struct LegGeometries {
+  const MasterGeometry& A;
+  const MasterGeometry& B;
+  const MasterGeometry& C;
+  const MasterGeometry& nominal;
+};
+
 bool LegUsed(const MasterJointArray& used, J first) {
   const std::size_t i = Index(first);
   return used[i] > 0.0 || used[i + 1] > 0.0 || used[i + 2] > 0.0;
@@ -214,14 +222,12 @@ std::vector<MasterJoint> FusedInputs(const FusedFkmOptions& options) {
   return joints;
 }
 
-bool FusedMeasurementAt(const MasterGeometry& geometry, const Eigen::Matrix3d& R_0E,
-                        const MasterJointArray& used, FusedMeasurement& out) {
-  return FusedMeasurementAtPerLeg(geometry, geometry, geometry, R_0E, used, out);
-}
+namespace {
 
-bool FusedMeasurementAtPerLeg(const MasterGeometry& leg_A, const MasterGeometry& leg_B,
-                              const MasterGeometry& leg_C, const Eigen::Matrix3d& R_0E,
-                              const MasterJointArray& used, FusedMeasurement& out) {
+// FusedMeasurementAt with leg k's joints from geometry k.
+bool MeasurementAt(const MasterGeometry& leg_A, const MasterGeometry& leg_B,
+                   const MasterGeometry& leg_C, const Eigen::Matrix3d& R_0E,
+                   const MasterJointArray& used, FusedMeasurement& out) {
   Measurement at;
   if (!MeasureAt(leg_A, leg_B, leg_C, R_0E, used, at)) return false;
   for (std::size_t j = 0; j < kMasterJointCount; ++j) {
@@ -237,24 +243,25 @@ bool FusedMeasurementAtPerLeg(const MasterGeometry& leg_A, const MasterGeometry&
   return true;
 }
 
-FusedFkmResult FusedFkm(const MasterGeometry& geometry, const MasterJointAngles& q,
-                        const FkmResult* seed, const FkmOptions& fkm_options,
-                        const FusedFkmOptions& options) {
-  return FusedFkm(LegGeometries{geometry, geometry, geometry, geometry}, q, seed, fkm_options,
-                  options);
+}  // namespace
+
+bool FusedMeasurementAt(const MasterGeometry& geometry, const Eigen::Matrix3d& R_0E,
+                        const MasterJointArray& used, FusedMeasurement& out) {
+  return MeasurementAt(geometry, geometry, geometry, R_0E, used, out);
 }
 
-FusedFkmResult FusedFkm(const AsBuiltDevice& model, const MasterJointAngles& q,
-                        const FkmResult* seed, const FkmOptions& fkm_options,
-                        const FusedFkmOptions& options) {
-  return FusedFkm(
-      LegGeometries{model.leg(Leg::kA), model.leg(Leg::kB), model.leg(Leg::kC), model.nominal()},
-      q, seed, fkm_options, options);
+bool FusedMeasurementAt(const AsBuiltDevice& model, const Eigen::Matrix3d& R_0E,
+                        const MasterJointArray& used, FusedMeasurement& out) {
+  return MeasurementAt(model.leg(Leg::kA), model.leg(Leg::kB), model.leg(Leg::kC), R_0E, used,
+                       out);
 }
 
-FusedFkmResult FusedFkm(const LegGeometries& legs, const MasterJointAngles& q,
-                        const FkmResult* seed, const FkmOptions& fkm_options,
-                        const FusedFkmOptions& options) {
+namespace {
+
+// FusedFkm with each leg read through its own geometry.
+FusedFkmResult FusedFkmOn(const LegGeometries& legs, const MasterJointAngles& q,
+                          const FkmResult* seed, const FkmOptions& fkm_options,
+                          const FusedFkmOptions& options) {
   FusedFkmResult result;
   static_cast<FkmResult&>(result) = FailedFkmResult(SolveStatus::kInvalidInput);
   Readings readings;
@@ -352,6 +359,23 @@ FusedFkmResult FusedFkm(const LegGeometries& legs, const MasterJointAngles& q,
   static_cast<FkmResult&>(result) = FailedFkmResult(SolveStatus::kNoRealRoot);
   result.fell_back = true;
   return result;
+}
+
+}  // namespace
+
+FusedFkmResult FusedFkm(const MasterGeometry& geometry, const MasterJointAngles& q,
+                        const FkmResult* seed, const FkmOptions& fkm_options,
+                        const FusedFkmOptions& options) {
+  return FusedFkmOn(LegGeometries{geometry, geometry, geometry, geometry}, q, seed, fkm_options,
+                    options);
+}
+
+FusedFkmResult FusedFkm(const AsBuiltDevice& model, const MasterJointAngles& q,
+                        const FkmResult* seed, const FkmOptions& fkm_options,
+                        const FusedFkmOptions& options) {
+  return FusedFkmOn(
+      LegGeometries{model.leg(Leg::kA), model.leg(Leg::kB), model.leg(Leg::kC), model.nominal()},
+      q, seed, fkm_options, options);
 }
 
 }  // namespace spmtwin::kin

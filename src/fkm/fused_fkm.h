@@ -65,16 +65,6 @@ FusedFkmResult FusedFkm(const MasterGeometry& geometry, const MasterJointAngles&
 FusedFkmResult FusedFkm(const AsBuiltDevice& model, const MasterJointAngles& q,
                         const FkmResult* seed, const FkmOptions& fkm_options,
                         const FusedFkmOptions& options);
-// Each leg's geometry (only that leg's part of each is read) and the nominal device's.
-struct LegGeometries {
-  const MasterGeometry& A;
-  const MasterGeometry& B;
-  const MasterGeometry& C;
-  const MasterGeometry& nominal;
-};
-FusedFkmResult FusedFkm(const LegGeometries& legs, const MasterJointAngles& q,
-                        const FkmResult* seed, const FkmOptions& fkm_options,
-                        const FusedFkmOptions& options);
 
 // The measurement model at R: every used joint's angle h_j(R) and its row dh_j/d(omega) of
 // H (base frame). False when a leg cannot reach R. Exposed for tests and identification.
@@ -84,9 +74,8 @@ struct FusedMeasurement {
 };
 bool FusedMeasurementAt(const MasterGeometry& geometry, const Eigen::Matrix3d& R_0E,
                         const MasterJointArray& used, FusedMeasurement& out);
-// The same with each leg's joints from its own geometry (a device as built).
-bool FusedMeasurementAtPerLeg(const MasterGeometry& leg_A, const MasterGeometry& leg_B,
-                              const MasterGeometry& leg_C, const Eigen::Matrix3d& R_0E,
-                              const MasterJointArray& used, FusedMeasurement& out);
+// The same with each leg's joints from its own geometry (a device as built, or identified).
+bool FusedMeasurementAt(const AsBuiltDevice& model, const Eigen::Matrix3d& R_0E,
+                        const MasterJointArray& used, FusedMeasurement& out);
 
 }  // namespace spmtwin::kin

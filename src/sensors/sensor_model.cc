@@ -15,6 +15,14 @@ double ReadingStd(const JointSensorSpec& spec) {
   return std::sqrt(spec.noise_std_rad * spec.noise_std_rad + step * step / 12.0);
 }
 
+MasterJointArray ReadingStds(const MasterSensorSpec& spec) {
+  MasterJointArray std_rad{};
+  for (std::size_t j = 0; j < kMasterJointCount; ++j) std_rad[j] = ReadingStd(spec.joints[j]);
+  return std_rad;
+}
+
+MasterJointArray RealisticReadingStds() { return ReadingStds(RealisticMasterSensors(1)); }
+
 MasterSensorSpec RealisticMasterSensors(std::uint32_t seed) {
   MasterSensorSpec spec;
   spec.seed = seed;

@@ -64,6 +64,11 @@ double ReadingStd(const JointSensorSpec& spec);
 // counts/rev, noise 0.03 deg), no delay. Biases are set by the calibration scenario.
 MasterSensorSpec RealisticMasterSensors(std::uint32_t seed);
 
+// Every joint's ReadingStd, in the order of MasterJoint (RealisticReadingStds: of
+// RealisticMasterSensors, whose stds do not depend on the seed).
+MasterJointArray ReadingStds(const MasterSensorSpec& spec);
+MasterJointArray RealisticReadingStds();
+
 class MasterSensorModel {
  public:
   explicit MasterSensorModel(const MasterSensorSpec& spec);
