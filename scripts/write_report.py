@@ -349,41 +349,67 @@ def haptics_text(report):
     if os.path.exists(sweep_path):
         m = load(sweep_path)
         w("### Stability against delay (`sweeps/haptic_delay_sweep.yaml`)\n")
-        w("The palpation over the one-way delay, the tissue's stiffness and the feedback scale, with the "
-          "passivity controllers (the time-delay power network, `src/teleop/passivity.h`) off and on. "
-          "Verdict: stable when the contact force during the hold (4.3-5.5 s) stays within 10 % of its mean "
-          "(std) and the contact is never lost; the cells give the force's oscillation (std / mean) and, "
-          "for the run without the controllers, the passivity observers' minimum (master / slave, mJ: "
-          "negative = the channel gave out energy it never received).\n")
+        w("The palpation over the one-way delay, the tissue's stiffness and the feedback scale, with no "
+          "passivity layer, with the time-domain passivity controllers (the time-delay power network, "
+          "`src/teleop/passivity.h`) and with wave variables and a matched slave "
+          "(`src/teleop/wave_variables.h`). Verdict: stable when the tissue's force (its spring and "
+          "damper) during the hold (4.3-5.5 s) stays within 10 % of its mean (std) and the instrument "
+          "never leaves it; each cell gives that force's oscillation (std / mean) and its mean (N: wave "
+          "variables press softer, the channel's compliance T/b in series with the tissue) and, where "
+          "MuJoCo's contact force on the instrument drops to 0 for single physics steps while the tissue "
+          "stays pressed (light loads), the ticks it did; for the run without a layer, the "
+          "passivity observers' minimum (master / slave, mJ: negative = the channel gave out energy it "
+          "never received); for wave variables, the observers' minimum the same way (they only observe "
+          "there).\n")
+        layer_of = {"{enabled: false}": "off", "{method: tdpn}": "tdpn", "{method: wave}": "wave"}
         cells = {}
         for p in m["points"]:
             k, fig = p["keys"], p["figures"]
             key = (float(k["controllers[1].params.force_feedback.scale"]), float(k["tissue.stiffness_N_per_m"]),
                    float(k["controllers[1].params.delay_s"]))
-            cells.setdefault(key, {})[k["controllers[1].params.passivity.enabled"]] = fig
-        w("| scale | stiffness (N/m) | delay (ms) | off: verdict | off: observers (mJ) | on: verdict |")
-        w("| --- | --- | --- | --- | --- | --- |")
+            cells.setdefault(key, {})[layer_of.get(k["controllers[1].params.passivity"], "?")] = fig
+
+        def stable(fig):
+            return fig["teleop.stability.stable"]["mean"] >= 0.5
+
+        def verdict(fig):
+            osc = fig["teleop.stability.oscillation_percent"]["mean"]
+            force = fig["teleop.stability.tissue_force_mean_N"]["mean"]
+            lost = fig["teleop.stability.contact_lost_ticks"]["mean"]
+            flicker = f", contact 0 at {lost:.0f} ticks" if lost > 0 and stable(fig) else ""
+            return ("stable" if stable(fig) else "**unstable**") + f" ({osc:.1f} %, {force:.2f} N{flicker})"
+
+        def observers(fig):
+            return (f"{fig['teleop.force_feedback.master_observer_min_J']['mean'] * 1e3:.1f} / "
+                    f"{fig['teleop.force_feedback.slave_observer_min_J']['mean'] * 1e3:.1f}")
+
+        w("| scale | stiffness (N/m) | delay (ms) | off: verdict | off: observers (mJ) | TDPN: verdict | "
+          "wave: verdict | wave: observers (mJ) |")
+        w("| --- | --- | --- | --- | --- | --- | --- | --- |")
         first_unstable = {}
         for key in sorted(cells):
-            off, on = cells[key].get("false"), cells[key].get("true")
-            if off is None or on is None:
+            c = cells[key]
+            if not all(layer in c for layer in ("off", "tdpn", "wave")):
                 continue
-            def verdict(fig):
-                stable = fig["teleop.stability.stable"]["mean"] >= 0.5
-                osc = fig["teleop.stability.oscillation_percent"]["mean"]
-                return ("stable" if stable else "**unstable**") + f" ({osc:.1f} %)"
-            obs = (f"{off['teleop.force_feedback.master_observer_min_J']['mean'] * 1e3:.1f} / "
-                   f"{off['teleop.force_feedback.slave_observer_min_J']['mean'] * 1e3:.1f}")
-            w(f"| {key[0]:g} | {key[1]:g} | {key[2] * 1e3:g} | {verdict(off)} | {obs} | {verdict(on)} |")
-            if off["teleop.stability.stable"]["mean"] < 0.5:
-                first_unstable.setdefault((key[0], key[1]), key[2])
+            w(f"| {key[0]:g} | {key[1]:g} | {key[2] * 1e3:g} | {verdict(c['off'])} | {observers(c['off'])} | "
+              f"{verdict(c['tdpn'])} | {verdict(c['wave'])} | {observers(c['wave'])} |")
+            for layer in ("off", "tdpn", "wave"):
+                if not stable(c[layer]):
+                    first_unstable.setdefault((layer, key[0], key[1]), key[2])
         w("")
-        for (scale, k), delay in sorted(first_unstable.items()):
-            w(f"- scale {scale:g}, {k:g} N/m: without the controllers the first unstable delay is {delay * 1e3:g} ms.")
-        on_2000_50 = [cells[key]["true"]["teleop.stability.stable"]["mean"] >= 0.5
-                      for key in cells if key[1] == 2000 and key[2] == 0.05 and "true" in cells[key]]
-        w(f"- 2000 N/m at 50 ms with the controllers on: stable at "
-          f"{sum(on_2000_50)} of {len(on_2000_50)} feedback scales.\n")
+        names = {"off": "without a passivity layer", "tdpn": "with the TDPN", "wave": "with wave variables"}
+        for layer in ("off", "tdpn", "wave"):
+            for (l, scale, k), delay in sorted(first_unstable.items()):
+                if l == layer:
+                    w(f"- scale {scale:g}, {k:g} N/m: {names[layer]} the first unstable delay is {delay * 1e3:g} ms.")
+        for layer in ("tdpn", "wave"):
+            cells_2000_50 = [stable(cells[key][layer]) for key in cells
+                             if key[1] == 2000 and key[2] == 0.05 and layer in cells[key]]
+            upto = [stable(cells[key][layer]) for key in cells
+                    if key[1] <= 2000 and key[2] <= 0.05 and layer in cells[key]]
+            w(f"- {names[layer]}: 2000 N/m at 50 ms stable at {sum(cells_2000_50)} of {len(cells_2000_50)} "
+              f"feedback scales; every cell up to 2000 N/m and 50 ms: {sum(upto)} of {len(upto)} stable.")
+        w("")
     return "\n".join(lines) + "\n"
 
 

@@ -14,6 +14,7 @@
 #include "sim/runner/scenario_runner.h"
 #include "src/teleop/delay_line.h"
 #include "src/teleop/passivity.h"
+#include "src/teleop/wave_variables.h"
 #include "tests/mujoco_fixture.h"
 #include "tests/test_support.h"
 
@@ -72,6 +73,76 @@ TEST(PassivityPort, TheSlaveControllerSlowsTheMotionTheChannelCannotPayFor) {
   EXPECT_NEAR(step.value(3), 0.0, 1e-12);  // exactly the motion that costs nothing
 }
 
+// The wave channel with a matched slave, tick by tick over a delay of 40 ticks, the
+// master's velocity and the slave's force random. At each end the power is the waves'
+// (u^2 - v^2) / 2 (the slave's end with its damper b), so the channel holds exactly the
+// waves in flight (>= 0); the slave's velocity from its wave is the master's delayed one
+// plus the compliance; and the environment never gets more energy than the hand put in.
+TEST(WaveVariables, TheEnvironmentNeverGetsMoreEnergyThanTheHandPutIn) {
+  const kin::WaveImpedance b(1.0, 2.0, 0.5, 20.0);
+  const Eigen::Vector4d root_2b = (2.0 * b).cwiseSqrt();
+  constexpr int kDelayTicks = 40;
+  const double dt = 0.001;
+  kin::DelayLine<Eigen::Vector4d> u_line(kDelayTicks * dt), v_line(kDelayTicks * dt),
+      velocity_line(kDelayTicks * dt), echo_line(kDelayTicks * dt);
+  std::srand(3);
+  const auto random4 = [](double amplitude) {
+    return Eigen::Vector4d(Eigen::Vector4d::Random() * amplitude);
+  };
+  double hand_J = 0.0, environment_J = 0.0, channel_J = 0.0, min_margin_J = 0.0;
+  Eigen::Vector4d v_m = Eigen::Vector4d::Zero();
+  for (int tick = 0; tick < 5000; ++tick) {
+    const double t = tick * dt;
+    // Master: its velocity now, the wave that has come back.
+    const Eigen::Vector4d velocity_m = random4(0.2);
+    const Eigen::Vector4d force_m = kin::WaveMasterForce(velocity_m, v_m, b);
+    const Eigen::Vector4d u_m = root_2b.cwiseProduct(velocity_m) + v_m;
+    ASSERT_NEAR(force_m.dot(velocity_m), (u_m.squaredNorm() - v_m.squaredNorm()) / 2.0, 1e-12);
+    u_line.Push(t, u_m);
+    velocity_line.Push(t, velocity_m);
+    echo_line.Push(t, v_m);
+    hand_J += force_m.dot(velocity_m) * dt;
+    // Slave: the wave arrived, the environment's force now.
+    const Eigen::Vector4d u_s = u_line.Received(t);
+    const Eigen::Vector4d force_s = random4(3.0);
+    const Eigen::Vector4d velocity_s = (root_2b.cwiseProduct(u_s) - force_s).cwiseQuotient(2.0 * b);
+    const Eigen::Vector4d split =
+        velocity_line.Received(t) + kin::WaveSlaveComplianceRate(echo_line.Received(t), force_s, b);
+    ASSERT_LT((velocity_s - split).norm(), 1e-12) << "tick " << tick;
+    const Eigen::Vector4d v_s = kin::WaveFromSlave(force_s, b);
+    const Eigen::Vector4d with_damper = force_s + b.cwiseProduct(velocity_s);
+    ASSERT_NEAR(with_damper.dot(velocity_s), (u_s.squaredNorm() - v_s.squaredNorm()) / 2.0, 1e-12);
+    environment_J += force_s.dot(velocity_s) * dt;
+    channel_J += force_m.dot(velocity_m) * dt - with_damper.dot(velocity_s) * dt;
+    ASSERT_GE(channel_J, -1e-12) << "tick " << tick;
+    min_margin_J = std::min(min_margin_J, hand_J - environment_J);
+    v_line.Push(t, v_s);
+    v_m = v_line.Received(t);
+  }
+  EXPECT_GE(min_margin_J, -1e-12);
+}
+
+// Free space: the matched slave sends nothing back (no reflection), the slave moves as the
+// master did a delay ago and the hand feels the damper b. Held contact: the master feels
+// the slave's force a delay ago and the compliance stops once the force is steady for 2T.
+TEST(WaveVariables, FreeSpaceReflectsNothingAndHeldContactRendersTheForce) {
+  const kin::WaveImpedance b(1.0, 1.0, 1.0, 20.0);
+  const Eigen::Vector4d velocity(0.1, -0.2, 0.05, 0.01), force(0.2, 0.0, -0.1, 3.0);
+  EXPECT_EQ(kin::WaveFromSlave(Eigen::Vector4d::Zero(), b), Eigen::Vector4d::Zero());
+  EXPECT_LT((kin::WaveMasterForce(velocity, Eigen::Vector4d::Zero(), b) - b.cwiseProduct(velocity))
+                .norm(),
+            1e-15);
+  EXPECT_LT(
+      kin::WaveSlaveComplianceRate(Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero(), b).norm(),
+      1e-15);
+  const Eigen::Vector4d v = kin::WaveFromSlave(force, b);
+  EXPECT_LT((kin::WaveMasterForce(Eigen::Vector4d::Zero(), v, b) - force).norm(), 1e-14);
+  EXPECT_LT(kin::WaveSlaveComplianceRate(v, force, b).norm(), 1e-14);
+  // The force rising: the slave yields (moves against it) at (F(t - 2T) - F) / 2b.
+  EXPECT_NEAR(kin::WaveSlaveComplianceRate(Eigen::Vector4d::Zero(), force, b)(3), -3.0 / 40.0,
+              1e-15);
+}
+
 class Haptics : public testing::MujocoTest {};
 
 TEST_F(Haptics, PalpationMeetsTheTrackingAndRenderingTargets) {
@@ -94,6 +165,39 @@ TEST_F(Haptics, PalpationMeetsTheTrackingAndRenderingTargets) {
   // The slave's two force measurements against the contact force.
   EXPECT_LE(summary.json["slave_forces"]["ft_sensor_rms_error_percent_of_peak"].get<double>(),
             10.0);
+}
+
+// Issue 11's delay target: stiff tissue (2000 N/m), 50 ms each way, the feedback at half
+// the slave's wrench. Without a passivity layer the contact chatters; with wave variables
+// it holds, the force steady within the verdict's 10 % and the observers bounded.
+TEST_F(Haptics, WaveVariablesHoldStiffContactUnderDelay) {
+  const fs::path dir = testing::FreshTestDir();
+  const auto run = [&](bool passivity, const std::string& name) {
+    io::Scenario scenario = LoadScenario(kScenarios + "haptic_palpation.yaml");
+    scenario.snapshots.times_s.clear();
+    scenario.tissue.stiffness_N_per_m = 2000.0;
+    YAML::Node params = scenario.controllers.at(1).params;
+    params["force_feedback"]["scale"] = 0.5;
+    params["delay_s"] = 0.05;
+    params["passivity"]["enabled"] = passivity;
+    params["passivity"]["method"] = "wave";
+    scenario.controllers.at(1).params = params;
+    const RunSummary summary = RunScenario(scenario, (dir / name).string(), nullptr);
+    EXPECT_EQ(summary.status, RunStatus::kOk) << summary.message;
+    return summary.json["teleop"];
+  };
+  const nlohmann::ordered_json off = run(false, "off"), wave = run(true, "wave");
+  EXPECT_EQ(off["stability"]["stable"], 0);
+  EXPECT_GT(off["stability"]["oscillation_percent"].get<double>(), 10.0);
+  EXPECT_EQ(wave["stability"]["stable"], 1);
+  EXPECT_LT(wave["stability"]["oscillation_percent"].get<double>(), 10.0);
+  EXPECT_GT(wave["stability"]["tissue_force_mean_N"].get<double>(), 0.5);  // it does press
+  EXPECT_EQ(wave["stability"]["left_tissue_ticks"], 0);
+  EXPECT_GT(off["stability"]["left_tissue_ticks"].get<long>(), 0);  // the chatter leaves it
+  EXPECT_EQ(wave["force_feedback"]["passivity_method"], "wave");
+  EXPECT_GT(wave["force_feedback"]["master_observer_min_J"].get<double>(), -1e-3);
+  EXPECT_GT(wave["force_feedback"]["slave_observer_min_J"].get<double>(), -1e-3);
+  EXPECT_GT(wave["force_feedback"]["wave_compliance_max_m"].get<double>(), 0.0);
 }
 
 TEST_F(Haptics, TheGravityCompensatedMasterStaysWhereTheHandLeavesIt) {
@@ -215,6 +319,15 @@ TEST_F(Haptics, BadHapticInputIsRefusedNamingTheKey) {
       {kTeleopModel, "", "{passivity: {enabled: true}}", "passivity: guards the force feedback"},
       {kTeleopModel, "", "{force_feedback: {scale: 0}, passivity: {}}",
        "passivity: needs a force_feedback scale"},
+      {kTeleopModel, "", "{force_feedback: {}, passivity: {method: waves}}",
+       "passivity.method: unknown method 'waves'"},
+      {kTeleopModel, "", "{force_feedback: {}, passivity: {wave_impedance: {axial_Ns_per_m: 0}}}",
+       "passivity.wave_impedance.axial_Ns_per_m: must be a positive"},
+      {kTeleopModel, "",
+       "{force_feedback: {}, passivity: {wave_impedance: {rotation_Nms_per_rad: .nan}}}",
+       "passivity.wave_impedance.rotation_Nms_per_rad"},
+      {kTeleopModel, "", "{force_feedback: {}, passivity: {wave_force_filter_hz: -1}}",
+       "passivity.wave_force_filter_hz"},
       {kTeleopModel, "hand_release: 1\n", "{}", "hand_release: unknown key"},
       {kTeleopModel, "", "{follow_error_deg: -2}", "follow_error_deg: must be positive"},
       {kTeleopModel, "", "{stability_window_s: [[2, 1]]}", "stability_window_s"},

@@ -44,6 +44,8 @@ std::unique_ptr<Controller> CreateTeleop(const ControllerContext& context) {
                            std::string("the model lacks the master's motors: ") + error.what());
     }
   }
+  if (options.haptics.has_stability_window() && context.slave_forces == nullptr)
+    context.params->Fail("stability_window_s", "the verdict reads the tissue: the model has none");
   if (options.haptics.force_feedback) {
     if (context.slave_forces == nullptr)
       context.params->Fail("force_feedback", "the model's slave has no force sensing");
@@ -129,6 +131,26 @@ TeleopOptions ParseTeleopParams(ControllerParams& p, double duration_s) {
     h.passivity_margin_J = pc->Number("margin_J", h.passivity_margin_J);
     if (!(h.passivity_margin_J >= 0.0 && h.passivity_margin_J <= 1.0))
       pc->Fail("margin_J", "must be in [0, 1] J");
+    const std::string method_name = pc->String("method", "tdpn");
+    if (method_name == "tdpn")
+      h.passivity_method = HapticOptions::PassivityMethod::kTdpn;
+    else if (method_name == "wave")
+      h.passivity_method = HapticOptions::PassivityMethod::kWave;
+    else
+      pc->Fail("method", "unknown method '" + method_name + "' (tdpn or wave)");
+    if (pc->Has("wave_impedance")) {
+      const std::unique_ptr<ControllerParams> w = pc->Map("wave_impedance");
+      const double rotation = w->Number("rotation_Nms_per_rad", h.wave_impedance(0));
+      const double axial = w->Number("axial_Ns_per_m", h.wave_impedance(3));
+      if (!(rotation > 0.0 && rotation < 1e4))
+        w->Fail("rotation_Nms_per_rad", "must be a positive number below 1e4 (N m s/rad)");
+      if (!(axial > 0.0 && axial < 1e5))
+        w->Fail("axial_Ns_per_m", "must be a positive number below 1e5 (N s/m)");
+      h.wave_impedance << rotation, rotation, rotation, axial;
+    }
+    h.wave_force_filter_hz = pc->Number("wave_force_filter_hz", h.wave_force_filter_hz);
+    if (!(h.wave_force_filter_hz >= 0.0 && h.wave_force_filter_hz < 1e4))
+      pc->Fail("wave_force_filter_hz", "must be a non-negative number of Hz below 1e4 (0: off)");
   }
   if (h.passivity && !h.force_feedback)
     p.Fail("passivity", "guards the force feedback's channel: give force_feedback too");
@@ -186,9 +208,9 @@ TeleopController::TeleopController(const kin::AsBuiltDevice& master_model, const
       to_slave_(options_.haptics.delay_s),
       to_master_(options_.haptics.delay_s),
       slave_forces_(slave_forces),
-      master_port_(kin::PassivityPort::Side::kMaster, options_.haptics.passivity,
+      master_port_(kin::PassivityPort::Side::kMaster, options_.haptics.tdpn(),
                    options_.haptics.passivity_max_damping, options_.haptics.passivity_margin_J),
-      slave_port_(kin::PassivityPort::Side::kSlave, options_.haptics.passivity,
+      slave_port_(kin::PassivityPort::Side::kSlave, options_.haptics.tdpn(),
                   options_.haptics.passivity_max_admittance, options_.haptics.passivity_margin_J) {
   if (options_.haptics.force_feedback && slave_forces_ == nullptr)
     throw MujocoError("force feedback needs the slave's force sensing");
@@ -242,6 +264,7 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
   sent.in_J = options_.haptics.feedback_scale > 0.0
                   ? master_port_.in_J() / options_.haptics.feedback_scale
                   : 0.0;
+  sent.wave_echo = wave_received_;
   to_slave_.Push(tick.time_s, sent);
 
   // The slave's side, on what has arrived.
@@ -271,6 +294,7 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
       } else {
         mapping_.Engage(arrived.command, previous_pose);
         now.engaged_now = true;
+        wave_compliance_at_engage_ = wave_compliance_;
         if (clutch_offset_pending_) {
           const Eigen::Matrix3d offset =
               previous_pose.R_ST.transpose() * options_.mapping.R_SM * arrived.command.R_0E;
@@ -281,7 +305,13 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
         }
       }
     }
-    if (mapping_.engaged()) target = mapping_.Map(arrived.command);
+    if (mapping_.engaged()) {
+      target = mapping_.Map(arrived.command);
+      if (options_.haptics.wave()) {
+        now.wave_compliance = wave_compliance_ - wave_compliance_at_engage_;
+        target = WithCompliance(target);
+      }
+    }
   }
   // The press of the clutch: where the handle is (held there while pressed), and the
   // handle-to-instrument offset then.
@@ -298,6 +328,18 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
   if ((now.clutched || now.fkm_hold || fault_) && mapping_.engaged())
     mapping_ = kin::TeleopMapping(options_.mapping);
 
+  if (slave_forces_ != nullptr && options_.haptics.wave()) {
+    // The slave's force on the environment through its low-pass: the wave carries it back
+    // and the compliance yields to it.
+    const double hz = options_.haptics.wave_force_filter_hz;
+    const double a = hz > 0.0 ? 1.0 - std::exp(-2.0 * M_PI * hz * control_period_s_) : 1.0;
+    wave_force_ += a * (ForceOnEnvironment(simulated) - wave_force_);
+    // The matched slave's compliance, integrated at every tick (applied to the mapped target
+    // above, from its value at the engage).
+    wave_compliance_ +=
+        control_period_s_ * kin::WaveSlaveComplianceRate(arrived.wave_echo, wave_force_,
+                                                         options_.haptics.wave_impedance);
+  }
   if (slave_forces_ != nullptr) target = SlavePassivity(previous_pose, target, arrived, now);
   now.command = kin::ComputeSlaveCommand(slave_, target, previous_command_, limits_);
   const double dt = tick.time_s - previous_time_s_;
@@ -320,7 +362,9 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
     // The slave port books the motion the servos were sent, against the measured effort.
     const Eigen::Vector4d flow = SlaveFlow(previous_pose, now.commanded);
     slave_port_.Account(measured, flow, arrived.in_J, control_period_s_);
-    to_master_.Push(tick.time_s, {measured.head<3>(), measured(3), slave_port_.in_J()});
+    to_master_.Push(tick.time_s,
+                    {measured.head<3>(), measured(3), slave_port_.in_J(),
+                     kin::WaveFromSlave(wave_force_, options_.haptics.wave_impedance)});
     now.environment_moment_S_Nm = f.contact.moment_rcm_Nm;
     now.environment_axial_N = f.contact.force_N.dot(axis);
   }
@@ -338,6 +382,20 @@ Eigen::Vector4d TeleopController::SlaveFlow(const kin::SlavePose& from,
   flow << turn.angle() * turn.axis() / control_period_s_,
       (to.insertion_m - from.insertion_m) / control_period_s_;
   return flow;
+}
+
+Eigen::Vector4d TeleopController::ForceOnEnvironment(const kin::SlavePose& pose) const {
+  return -options_.haptics.feedback_scale * MeasuredEffort(pose);
+}
+
+kin::SlavePose TeleopController::WithCompliance(const kin::SlavePose& target) const {
+  const Eigen::Vector4d c = wave_compliance_ - wave_compliance_at_engage_;
+  kin::SlavePose pose = target;
+  const double angle = c.head<3>().norm();
+  if (angle > 0.0)
+    pose.R_ST = Eigen::AngleAxisd(angle, c.head<3>() / angle).toRotationMatrix() * target.R_ST;
+  pose.insertion_m += c(3);
+  return pose;
 }
 
 Eigen::Vector4d TeleopController::MeasuredEffort(const kin::SlavePose& pose) const {
@@ -409,7 +467,18 @@ void TeleopController::RenderFeedback(const ControlTick& tick, const kin::FkmRes
   // insertion = s slider, so F_slider = s F_axial.
   Eigen::Vector4d effort = Eigen::Vector4d::Zero();
   const bool render = valid && !master_clutched && !fault_ && mapping_.engaged();
-  if (render && options_.haptics.force_feedback) {
+  wave_received_ = arrived.wave;
+  if (render && options_.haptics.wave()) {
+    // The master's end of the wave channel, in the slave's units: the handle's motion
+    // mapped (omega_S = k R_SM omega_M, insertion rate = s slider rate), the force back.
+    Eigen::Vector4d velocity_S;
+    velocity_S << map.rotation_scale * (map.R_SM * velocity.head<3>()),
+        map.insertion_scale * velocity(3);
+    const Eigen::Vector4d on_master_S =
+        -kin::WaveMasterForce(velocity_S, arrived.wave, options_.haptics.wave_impedance);
+    effort.head<3>() = map.rotation_scale * (map.R_SM.transpose() * on_master_S.head<3>());
+    effort(3) = map.insertion_scale * on_master_S(3);
+  } else if (render && options_.haptics.force_feedback) {
     effort.head<3>() = scale * map.rotation_scale * (map.R_SM.transpose() * arrived.moment_S_Nm);
     effort(3) = scale * map.insertion_scale * arrived.axial_N;
   }
@@ -494,8 +563,14 @@ void TeleopController::Record(const ControlTick& tick, LogRow& row) {
       tick.time_s < h.stability_window_s.second) {
     ++ts.window_ticks;
     ts.window_contact_lost_ticks += !contact;
-    window_sum_ += t.environment_axial_N;
-    window_sum_squares_ += t.environment_axial_N * t.environment_axial_N;
+    window_contact_sum_ += t.environment_axial_N;
+    window_contact_sum_squares_ += t.environment_axial_N * t.environment_axial_N;
+    if (slave_forces_ != nullptr) {
+      const double tissue_N = slave_forces_->tissue_model_force_N;
+      ts.window_left_tissue_ticks += slave_forces_->tissue_indentation_m <= 0.0;
+      window_tissue_sum_ += tissue_N;
+      window_tissue_sum_squares_ += tissue_N * tissue_N;
+    }
   }
   if (motors_) {
     ts.environment_moment_peak_Nm =
@@ -510,6 +585,9 @@ void TeleopController::Record(const ControlTick& tick, LogRow& row) {
     ts.feedback_saturated_ticks += t.feedback_saturated;
     ts.master_pc_ticks += t.master_port.gain > 0.0;
     ts.slave_pc_ticks += t.slave_port.gain > 0.0;
+    ts.wave_compliance_max_rad =
+        std::max(ts.wave_compliance_max_rad, t.wave_compliance.head<3>().norm());
+    ts.wave_compliance_max_m = std::max(ts.wave_compliance_max_m, std::abs(t.wave_compliance(3)));
   }
   ts.tracking_max_rad = std::max(ts.tracking_max_rad, tracking);
   ts.engagements += t.engaged_now;
@@ -583,6 +661,10 @@ void TeleopController::Record(const ControlTick& tick, LogRow& row) {
     row.Number("pc_master_alpha", t.master_port.gain);
     row.Number("pc_slave_observer_J", t.slave_port.observer_J);
     row.Number("pc_slave_beta", t.slave_port.gain);
+    if (options_.haptics.wave()) {
+      row.Number("wave_compliance_rad", t.wave_compliance.head<3>().norm());
+      row.Number("wave_compliance_axial_m", t.wave_compliance(3));
+    }
   }
 }
 
@@ -603,9 +685,14 @@ TeleopSummary TeleopController::summary() const {
   }
   if (s.window_ticks > 0) {
     const double n = static_cast<double>(s.window_ticks);
-    s.window_force_mean_N = window_sum_ / n;
-    s.window_force_std_N = std::sqrt(
-        std::max(0.0, window_sum_squares_ / n - s.window_force_mean_N * s.window_force_mean_N));
+    const auto std_of = [n](double sum, double sum_squares) {
+      const double mean = sum / n;
+      return std::sqrt(std::max(0.0, sum_squares / n - mean * mean));
+    };
+    s.window_tissue_force_mean_N = window_tissue_sum_ / n;
+    s.window_tissue_force_std_N = std_of(window_tissue_sum_, window_tissue_sum_squares_);
+    s.window_contact_force_mean_N = window_contact_sum_ / n;
+    s.window_contact_force_std_N = std_of(window_contact_sum_, window_contact_sum_squares_);
   }
   s.passivity_dissipated_J = master_port_.dissipated_J() + slave_port_.dissipated_J();
   s.master_observer_min_J = master_port_.min_observer_J();
@@ -662,26 +749,39 @@ void TeleopController::Summarize(SummaryWriter& out) const {
                percent(t.axial_rms_error_N, t.environment_axial_peak_N));
     out.Integer("saturated_ticks", t.feedback_saturated_ticks);
     out.Integer("passivity_controller", options_.haptics.passivity);
+    out.Text("passivity_method", !options_.haptics.passivity ? "off"
+                                 : options_.haptics.wave()   ? "wave"
+                                                             : "tdpn");
     out.Number("passivity_dissipated_J", t.passivity_dissipated_J);
     out.Number("master_observer_min_J", t.master_observer_min_J);
     out.Number("slave_observer_min_J", t.slave_observer_min_J);
     out.Integer("master_pc_ticks", t.master_pc_ticks);
     out.Integer("slave_pc_ticks", t.slave_pc_ticks);
+    if (options_.haptics.wave()) {
+      out.Number("wave_compliance_max_deg", t.wave_compliance_max_rad * kDeg);
+      out.Number("wave_compliance_max_m", t.wave_compliance_max_m);
+    }
     out.EndObject();
   }
   if (options_.haptics.has_stability_window()) {
+    const auto percent_of = [](double std, double mean) {
+      return std::abs(mean) > 0.0 ? 100.0 * std / std::abs(mean) : 100.0;
+    };
     const double oscillation_percent =
-        std::abs(t.window_force_mean_N) > 0.0
-            ? 100.0 * t.window_force_std_N / std::abs(t.window_force_mean_N)
-            : 100.0;
+        percent_of(t.window_tissue_force_std_N, t.window_tissue_force_mean_N);
     out.BeginObject("stability");
     out.Number("window_start_s", options_.haptics.stability_window_s.first);
     out.Number("window_end_s", options_.haptics.stability_window_s.second);
-    out.Number("force_mean_N", t.window_force_mean_N);
-    out.Number("force_std_N", t.window_force_std_N);
+    out.Number("tissue_force_mean_N", t.window_tissue_force_mean_N);
+    out.Number("tissue_force_std_N", t.window_tissue_force_std_N);
     out.Number("oscillation_percent", oscillation_percent);
+    out.Integer("left_tissue_ticks", t.window_left_tissue_ticks);
+    out.Number("contact_force_mean_N", t.window_contact_force_mean_N);
+    out.Number("contact_force_std_N", t.window_contact_force_std_N);
+    out.Number("contact_oscillation_percent",
+               percent_of(t.window_contact_force_std_N, t.window_contact_force_mean_N));
     out.Integer("contact_lost_ticks", t.window_contact_lost_ticks);
-    out.Integer("stable", oscillation_percent < 10.0 && t.window_contact_lost_ticks == 0);
+    out.Integer("stable", oscillation_percent < 10.0 && t.window_left_tissue_ticks == 0);
     out.EndObject();
   }
   out.EndObject();

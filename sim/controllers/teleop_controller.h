@@ -11,7 +11,9 @@
 // max_grip_speed_rad_s, singularity_margin_deg, clutch_s ([start, end] intervals, s),
 // start_insertion_m (the slave's insertion at t = 0); the haptic side (README, "Haptic
 // tele-operation"): force_feedback {source: sensor | servo_estimate | contact, scale},
-// delay_s (one way, 0-1 s), passivity {enabled, max_damping}, follow_error_deg;
+// delay_s (one way, 0-1 s), passivity {enabled, method: tdpn | wave, max_damping,
+// max_admittance, margin_J, wave_impedance {rotation_Nms_per_rad, axial_Ns_per_m},
+// wave_force_filter_hz}, follow_error_deg;
 // command_filter_hz, stability_window_s [start, end]; dVRK's behaviours: alignment_deg,
 // clutch_hold {stiffness_Nm_per_rad, damping_Nms_per_rad}, insertion_floor_m.
 #pragma once
@@ -30,6 +32,7 @@
 #include "src/teleop/delay_line.h"
 #include "src/teleop/passivity.h"
 #include "src/teleop/teleop_mapping.h"
+#include "src/teleop/wave_variables.h"
 
 namespace spmtwin::sim {
 
@@ -46,8 +49,22 @@ struct HapticOptions {
   FeedbackSource source = FeedbackSource::kSensor;
   double feedback_scale = 1.0;
   double delay_s = 0.0;  // one-way communication delay, both ways (s)
-  // The passivity controllers at both ports (src/teleop/passivity.h); the observers always run.
+  // The passivity layer, switched by `passivity`: the time-domain passivity controllers at
+  // both ports (kTdpn, src/teleop/passivity.h) or wave variables with a matched slave
+  // (kWave, src/teleop/wave_variables.h). The TDPN's observers always run (in kWave they
+  // only observe: the passivity of the channel as the ports measure it).
+  enum class PassivityMethod { kTdpn, kWave };
   bool passivity = false;
+  PassivityMethod passivity_method = PassivityMethod::kTdpn;
+  // kWave: the channel's impedance, 3 rotations about the RCM (N m s/rad) and the insertion
+  // (N s/m), in the slave's units with the efforts scaled by `feedback_scale`.
+  Eigen::Vector4d wave_impedance{1.0, 1.0, 1.0, 20.0};
+  // kWave: a first-order low-pass (Hz, 0: off) on the slave's force before its wave and its
+  // compliance. Part of the slave's end: without it the compliance chatters against the
+  // tissue's friction (the tangential contact is stiffer than 2b per tick can follow).
+  double wave_force_filter_hz = 10.0;
+  bool wave() const { return passivity && passivity_method == PassivityMethod::kWave; }
+  bool tdpn() const { return passivity && passivity_method == PassivityMethod::kTdpn; }
   double passivity_max_damping = 50.0;     // alpha at the master: N m s/rad (and N s/m)
   double passivity_max_admittance = 50.0;  // beta at the slave: rad/(N m s) (and m/(N s))
   double passivity_margin_J = 1e-3;        // the controllers act beyond this excess (J)
@@ -69,8 +86,10 @@ struct HapticOptions {
   // The insertion never goes below this (m): the instrument stays out past the cannula.
   double insertion_floor_m = 0.0;
   // The stability verdict's window (s): the hand holds still pressing the tissue; the
-  // contact force must stay within 10 % of its mean (std) and the contact never be lost.
-  // Empty: no verdict.
+  // tissue's force (its spring and damper, k d + c d') must stay within 10 % of its mean
+  // (std) and the instrument never leave it (the indentation never back to 0). MuJoCo's
+  // contact force on the instrument is reported beside it (at light loads it drops to 0 for
+  // single physics steps while the tissue stays pressed to micrometres). Empty: no verdict.
   std::pair<double, double> stability_window_s{0.0, 0.0};
   bool has_stability_window() const { return stability_window_s.second > stability_window_s.first; }
 };
@@ -117,6 +136,9 @@ struct TeleopTick {
   double slider_force_N = 0.0;
   bool feedback_saturated = false;
   kin::PassivityStep master_port, slave_port;  // the passivity controllers at this tick
+  // Wave variables: the slave's compliance applied to the mapped target (rotation vector in
+  // the slave's base, rad; insertion, m).
+  Eigen::Vector4d wave_compliance = Eigen::Vector4d::Zero();
   // The rendered wrench scaled back to the slave (S frame), and the environment's now.
   Eigen::Vector3d rendered_moment_S_Nm = Eigen::Vector3d::Zero();
   double rendered_axial_N = 0.0;
@@ -152,9 +174,13 @@ struct TeleopSummary {
   double passivity_dissipated_J = 0.0;                             // by both controllers
   double master_observer_min_J = 0.0, slave_observer_min_J = 0.0;  // < 0: the channel was active
   long master_pc_ticks = 0, slave_pc_ticks = 0;                    // ticks a controller acted
-  // Over the stability window: the environment's axial force and the ticks without contact.
-  double window_force_mean_N = 0.0, window_force_std_N = 0.0;
-  long window_ticks = 0, window_contact_lost_ticks = 0;
+  // Wave variables: the largest compliance of the slave (rotation, rad; insertion, m).
+  double wave_compliance_max_rad = 0.0, wave_compliance_max_m = 0.0;
+  // Over the stability window: the tissue's force and the ticks the instrument had left it
+  // (indentation <= 0); the contact force along the instrument and the ticks without contact.
+  double window_tissue_force_mean_N = 0.0, window_tissue_force_std_N = 0.0;
+  double window_contact_force_mean_N = 0.0, window_contact_force_std_N = 0.0;
+  long window_ticks = 0, window_left_tissue_ticks = 0, window_contact_lost_ticks = 0;
 };
 
 class TeleopController : public Controller {
@@ -196,12 +222,14 @@ class TeleopController : public Controller {
     bool valid = false;  // the forward model answered
     bool clutched = false;
     kin::MasterCommand command;
-    double in_J = 0.0;  // the master port's IN energy
+    double in_J = 0.0;                                    // the master port's IN energy
+    Eigen::Vector4d wave_echo = Eigen::Vector4d::Zero();  // wave variables: the v_m received
   };
   struct SlaveSample {
     Eigen::Vector3d moment_S_Nm = Eigen::Vector3d::Zero();
-    double axial_N = 0.0;  // along the instrument, + into the patient
-    double in_J = 0.0;     // the slave port's IN energy
+    double axial_N = 0.0;                            // along the instrument, + into the patient
+    double in_J = 0.0;                               // the slave port's IN energy
+    Eigen::Vector4d wave = Eigen::Vector4d::Zero();  // wave variables: v_s
   };
   // The slave's passivity controller on the motion about to be sent (the target, unchanged
   // when the port is passive).
@@ -211,6 +239,10 @@ class TeleopController : public Controller {
   // The environment's effort on the instrument from the feedback's source: its moment about
   // the RCM and its force along the instrument axis of `pose`.
   Eigen::Vector4d MeasuredEffort(const kin::SlavePose& pose) const;
+  // Wave variables: the force the slave puts on the environment, in the channel's units
+  // (-scale times the measured effort), and the mapped target moved by the compliance.
+  Eigen::Vector4d ForceOnEnvironment(const kin::SlavePose& pose) const;
+  kin::SlavePose WithCompliance(const kin::SlavePose& target) const;
   void RenderFeedback(const ControlTick& tick, const kin::FkmResult& fkm, bool master_clutched,
                       ActuatorCommands& commands, TeleopTick& now);
   kin::MasterGeometry geometry_;
@@ -225,6 +257,12 @@ class TeleopController : public Controller {
   const SlaveForceReadings* slave_forces_;  // nullptr without force sensing
   std::unique_ptr<MasterStatics> motors_;   // with force feedback
   kin::PassivityPort master_port_, slave_port_;
+  // Wave variables: the wave the master last received, the slave's compliance (rotation
+  // vector in the slave's base, rad; insertion, m) and its value at the last engage.
+  Eigen::Vector4d wave_received_ = Eigen::Vector4d::Zero();
+  Eigen::Vector4d wave_force_ = Eigen::Vector4d::Zero();
+  Eigen::Vector4d wave_compliance_ = Eigen::Vector4d::Zero();
+  Eigen::Vector4d wave_compliance_at_engage_ = Eigen::Vector4d::Zero();
   bool fault_ = false;
   bool have_previous_master_ = false;
   bool have_filtered_ = false;
@@ -236,7 +274,8 @@ class TeleopController : public Controller {
   double free_sum_squares_ = 0.0, contact_sum_squares_ = 0.0, free_tip_sum_squares_ = 0.0,
          contact_tip_sum_squares_ = 0.0;
   long free_ticks_ = 0, contact_ticks_ = 0;
-  double window_sum_ = 0.0, window_sum_squares_ = 0.0;
+  double window_tissue_sum_ = 0.0, window_tissue_sum_squares_ = 0.0;
+  double window_contact_sum_ = 0.0, window_contact_sum_squares_ = 0.0;
   // Sums over the recorded ticks.
   TeleopSummary summary_;
   double tracking_sum_squares_ = 0.0, tip_sum_squares_ = 0.0;
