@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -21,6 +22,54 @@ namespace spmtwin::io {
 namespace {
 
 namespace fs = std::filesystem;
+
+// One step of a key's path: a mapping key, with a list index when written `name[i]`.
+struct PathStep {
+  std::string name;
+  int index = -1;
+};
+
+// "a.b[2].c" -> a, b[2], c; empty when the path is not of that form.
+std::vector<PathStep> ParsePath(const std::string& path) {
+  std::vector<PathStep> steps;
+  std::stringstream in(path);
+  for (std::string part; std::getline(in, part, '.');) {
+    PathStep step;
+    const std::size_t bracket = part.find('[');
+    step.name = part.substr(0, bracket);
+    if (bracket != std::string::npos) {
+      if (part.back() != ']' || bracket + 2 > part.size() - 1) return {};
+      const std::string digits = part.substr(bracket + 1, part.size() - bracket - 2);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
+          digits.size() > 6)
+        return {};
+      step.index = std::stoi(digits);
+    }
+    if (step.name.empty()) return {};
+    steps.push_back(step);
+  }
+  if (!path.empty() && path.back() == '.') return {};
+  return steps;
+}
+
+// A copy of `node` without source marks: a value set from elsewhere (the command line, a
+// sweep) has no line in the scenario file, so the errors about it name the key alone.
+YAML::Node Unmarked(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Scalar: return YAML::Node(node.Scalar());
+    case YAML::NodeType::Sequence: {
+      YAML::Node list(YAML::NodeType::Sequence);
+      for (const YAML::Node& item : node) list.push_back(Unmarked(item));
+      return list;
+    }
+    case YAML::NodeType::Map: {
+      YAML::Node map(YAML::NodeType::Map);
+      for (const auto& entry : node) map[entry.first.Scalar()] = Unmarked(entry.second);
+      return map;
+    }
+    default: return YAML::Node(YAML::NodeType::Null);
+  }
+}
 
 // Bounds that keep a hand trajectory sane: no waypoint closer than this (s), and no more
 // waypoints than this in all (memory, and time to check the reach).
@@ -238,8 +287,9 @@ kin::BenchProcedure LoadIdentification(YamlMap& map) {
   kin::BenchProcedure spec;
   const std::string procedure = map.String("procedure", "redundancy");
   if (procedure != "redundancy" && procedure != "fixture" && procedure != "none") {
-    map.Fail("procedure", "expected redundancy (the poses unknown), fixture (a jig's poses) or "
-                          "none (the one-pose calibration alone)");
+    map.Fail("procedure",
+             "expected redundancy (the poses unknown), fixture (a jig's poses) or "
+             "none (the one-pose calibration alone)");
   }
   spec.enabled = procedure != "none";
   spec.fixture = procedure == "fixture";
@@ -272,7 +322,8 @@ kin::BenchProcedure LoadIdentification(YamlMap& map) {
       map.Fail("parameters", "expected a list, e.g. [offset_t1A, offset_t2B, B.alpha]");
     for (const YAML::Node& item : list) {
       if (!item.IsScalar() || std::find(known.begin(), known.end(), item.Scalar()) == known.end())
-        map.Fail("parameters", "unknown parameter '" + (item.IsScalar() ? item.Scalar() : std::string("?")) + "'");
+        map.Fail("parameters", "unknown parameter '" +
+                                   (item.IsScalar() ? item.Scalar() : std::string("?")) + "'");
       spec.parameters.push_back(item.Scalar());
     }
   }
@@ -447,7 +498,7 @@ std::vector<ControllerSpec> LoadControllers(YamlMap& file, const std::string& sc
   }
   for (std::size_t i = 0; i < list.size(); ++i) {
     ControllerSpec spec;
-    spec.where = fmt::format("controllers[{}]", i + 1);
+    spec.where = fmt::format("controllers[{}]", i);  // 0-based, as sweeps and --set name it
     spec.entry = list[i];
     YamlMap entry(list[i], file.path(), spec.where);
     if (entry.Has("builtin") == entry.Has("plugin")) {
@@ -496,6 +547,65 @@ std::optional<std::string> UnreachablePart(const kin::HandTrajectory& hand,
 
 Scenario LoadScenarioFile(const std::string& path) {
   return LoadScenarioYaml(LoadYamlFile(path), path);
+}
+
+std::string SetKeyPath(YAML::Node document, const std::string& path, const YAML::Node& value) {
+  const std::vector<PathStep> steps = ParsePath(path);
+  if (steps.empty()) return "not a key path (names joined by '.', a list element as name[i])";
+  YAML::Node node;
+  node.reset(document);
+  std::string walked;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const PathStep& step = steps[i];
+    const bool last = i + 1 == steps.size();
+    if (!node.IsMap() && !node.IsNull()) return fmt::format("{} is a value, not a mapping", walked);
+    walked += (walked.empty() ? "" : ".") + step.name;
+    if (step.index < 0) {
+      if (last) {
+        node[step.name] = Unmarked(value);
+        return "";
+      }
+      if (!node[step.name]) node[step.name] = YAML::Node(YAML::NodeType::Map);
+      YAML::Node child = node[step.name];
+      node.reset(child);
+      continue;
+    }
+    YAML::Node list = node[step.name];
+    if (!list || !list.IsSequence()) return fmt::format("{} is not a list in the scenario", walked);
+    if (step.index >= static_cast<int>(list.size()))
+      return fmt::format("{} has {} entries: no [{}]", walked, list.size(), step.index);
+    walked += fmt::format("[{}]", step.index);
+    if (last) {
+      list[static_cast<std::size_t>(step.index)] = Unmarked(value);
+      return "";
+    }
+    YAML::Node child = list[static_cast<std::size_t>(step.index)];
+    node.reset(child);
+  }
+  return "";
+}
+
+Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& settings) {
+  if (settings.empty()) return LoadScenarioFile(path);
+  YAML::Node document = LoadYamlFile(path);  // parsed afresh: its own lines kept for errors
+  for (const std::string& setting : settings) {
+    const std::size_t equals = setting.find('=');
+    if (equals == std::string::npos || equals == 0)
+      throw InputError(
+          fmt::format("--set {}: expected KEY=VALUE, e.g. tissue.stiffness_N_per_m=2000", setting));
+    const std::string key = setting.substr(0, equals);
+    YAML::Node value;
+    try {
+      value = YAML::Load(setting.substr(equals + 1));
+    } catch (const YAML::Exception& error) {
+      throw InputError(fmt::format("--set {}: the value is not YAML: {}", setting, error.msg));
+    }
+    const std::string problem = SetKeyPath(document, key, value);
+    if (!problem.empty()) throw InputError(fmt::format("--set {}: {}", setting, problem));
+  }
+  Scenario scenario = LoadScenarioYaml(document, path);
+  scenario.settings = settings;
+  return scenario;
 }
 
 Scenario LoadScenarioYaml(const YAML::Node& document, const std::string& path) {

@@ -29,10 +29,10 @@ struct SnapshotSpec {
 // The scenario's video: MP4 files (H.264) of frames at a fixed rate, one per camera.
 struct VideoSpec {
   bool enabled = false;
-  double fps = 30.0;                          // frames per simulated second (<= control rate)
+  double fps = 30.0;  // frames per simulated second (<= control rate)
   std::vector<std::string> cameras{"oblique"};
-  int width = 640, height = 480;              // pixels, even
-  bool overlay = true;   // the simulated time and the forward models' errors on the frame
+  int width = 640, height = 480;  // pixels, even
+  bool overlay = true;            // the simulated time and the forward models' errors on the frame
   int crf = 23;          // x264's constant rate factor: 0 lossless .. 51 worst, 23 its default
   int multisamples = 0;  // antialiasing samples per pixel (0: none, ~2.5x faster to draw)
 };
@@ -121,6 +121,8 @@ struct Scenario {
   SnapshotSpec snapshots;
   VideoSpec video;
   std::string output_dir;  // relative to the working directory
+  // KEY=VALUE settings applied on top of the file (`spmtwin run --set`), as given.
+  std::vector<std::string> settings;
 };
 
 // Reads and checks a scenario file. Input paths inside it are relative to the file's
@@ -128,6 +130,15 @@ struct Scenario {
 // missing file, or a hand trajectory the master cannot follow (checked every 5 ms).
 // Controllers' params are checked when the twin is built (sim::LoadScenario does both).
 Scenario LoadScenarioFile(const std::string& path);
+// The same with `settings` on top, each KEY=VALUE (`spmtwin run --set`): KEY a dotted path of
+// the scenario (`tissue.stiffness_N_per_m`, `controllers[1].params.delay_s`, as a sweep's
+// keys), VALUE YAML (`2000`, `{method: wave}`); the result is checked as a file would be.
+// Throws InputError naming the setting when it is not of that form or its path is blocked.
+Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string>& settings);
+// Sets the dotted `path` of `document` to `value`, creating the mappings on the way that the
+// document does not have yet (the strict scenario reader then says whether the key is one it
+// knows). Returns "" or what stood in the way.
+std::string SetKeyPath(YAML::Node document, const std::string& path, const YAML::Node& value);
 // The same from a YAML document already read (a sweep's point: the scenario file's YAML
 // with some keys set); `path` is the file its paths are relative to and its errors name.
 Scenario LoadScenarioYaml(const YAML::Node& document, const std::string& path);

@@ -17,74 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// One step of a key's path: a mapping key, with a list index when written `name[i]`.
-struct PathStep {
-  std::string name;
-  int index = -1;
-};
-
-// "a.b[2].c" -> a, b[2], c; empty when the path is not of that form.
-std::vector<PathStep> ParsePath(const std::string& path) {
-  std::vector<PathStep> steps;
-  std::stringstream in(path);
-  for (std::string part; std::getline(in, part, '.');) {
-    PathStep step;
-    const std::size_t bracket = part.find('[');
-    step.name = part.substr(0, bracket);
-    if (bracket != std::string::npos) {
-      if (part.back() != ']' || bracket + 2 > part.size() - 1) return {};
-      const std::string digits = part.substr(bracket + 1, part.size() - bracket - 2);
-      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
-          digits.size() > 6)
-        return {};
-      step.index = std::stoi(digits);
-    }
-    if (step.name.empty()) return {};
-    steps.push_back(step);
-  }
-  if (!path.empty() && path.back() == '.') return {};
-  return steps;
-}
-
-// Sets `path` of `document` to `value`, creating the mappings on the way that the document
-// does not have yet (the strict scenario reader then says whether the key is one it knows).
-// Returns "" or what stood in the way.
-std::string SetPath(YAML::Node document, const std::string& path, const YAML::Node& value) {
-  const std::vector<PathStep> steps = ParsePath(path);
-  if (steps.empty()) return "not a key path (names joined by '.', a list element as name[i])";
-  YAML::Node node;
-  node.reset(document);
-  std::string walked;
-  for (std::size_t i = 0; i < steps.size(); ++i) {
-    const PathStep& step = steps[i];
-    const bool last = i + 1 == steps.size();
-    if (!node.IsMap() && !node.IsNull()) return fmt::format("{} is a value, not a mapping", walked);
-    walked += (walked.empty() ? "" : ".") + step.name;
-    if (step.index < 0) {
-      if (last) {
-        node[step.name] = YAML::Clone(value);
-        return "";
-      }
-      if (!node[step.name]) node[step.name] = YAML::Node(YAML::NodeType::Map);
-      YAML::Node child = node[step.name];
-      node.reset(child);
-      continue;
-    }
-    YAML::Node list = node[step.name];
-    if (!list || !list.IsSequence()) return fmt::format("{} is not a list in the scenario", walked);
-    if (step.index >= static_cast<int>(list.size()))
-      return fmt::format("{} has {} entries: no [{}]", walked, list.size(), step.index);
-    walked += fmt::format("[{}]", step.index);
-    if (last) {
-      list[static_cast<std::size_t>(step.index)] = YAML::Clone(value);
-      return "";
-    }
-    YAML::Node child = list[static_cast<std::size_t>(step.index)];
-    node.reset(child);
-  }
-  return "";
-}
-
 std::string Text(const YAML::Node& value) {
   YAML::Emitter out;
   out << YAML::Flow << value;
@@ -250,13 +182,14 @@ SweepSpec LoadSweepFile(const std::string& path, bool allow_large) {
   YamlMap keys_map = file.Map(section);
   YAML::Node fixed_document = YAML::Clone(document);
   for (const auto& [key, value] : sweep.fixed) {
-    const std::string problem = SetPath(fixed_document, key, value);
+    const std::string problem = SetKeyPath(fixed_document, key, value);
     if (!problem.empty()) file.Map("set").Fail(key, problem);
   }
   for (std::size_t p = 0; p < sweep.points.size(); ++p) {
     YAML::Node point_document = YAML::Clone(fixed_document);
     for (std::size_t k = 0; k < sweep.keys.size(); ++k) {
-      const std::string problem = SetPath(point_document, sweep.keys[k], sweep.points[p].values[k]);
+      const std::string problem =
+          SetKeyPath(point_document, sweep.keys[k], sweep.points[p].values[k]);
       if (!problem.empty()) {
         if (section == "grid") keys_map.Fail(sweep.keys[k], problem);
         keys_map.Map("keys").Fail(sweep.keys[k], problem);
@@ -298,9 +231,9 @@ SweepSpec LoadSweepFile(const std::string& path, bool allow_large) {
 
 Scenario PointScenario(const SweepSpec& sweep, std::size_t p) {
   YAML::Node document = YAML::Clone(LoadYamlFile(sweep.scenario_path));
-  for (const auto& [key, value] : sweep.fixed) SetPath(document, key, value);
+  for (const auto& [key, value] : sweep.fixed) SetKeyPath(document, key, value);
   for (std::size_t k = 0; k < sweep.keys.size(); ++k)
-    SetPath(document, sweep.keys[k], sweep.points[p].values[k]);
+    SetKeyPath(document, sweep.keys[k], sweep.points[p].values[k]);
   return LoadScenarioYaml(document, sweep.scenario_path);
 }
 

@@ -45,11 +45,20 @@ $spmtwin merge "$report"/sweep_teleop/sweep_*_of_1.csv --out "$report/sweep_tele
 $python scripts/plot_sweep.py "$report/sweep_teleop.json" "$report/sweep_teleop_plots" \
   --figures teleop.tracking_rms_deg teleop.tip_tracking_rms_m > /dev/null
 
-echo "reproduce: haptics (palpation; the delay x stiffness x scale x passivity sweep)" >&2
+echo "reproduce: haptics (palpation; the delay x stiffness x scale x passivity sweep; TDPN and wave at 50 ms)" >&2
 $spmtwin run sim/scenarios/haptic_palpation.yaml --out "$report/haptic_palpation" --quiet
 $python scripts/plot_haptics.py "$report/haptic_palpation/log.csv" "$report/haptic_palpation_forces.png" > /dev/null
 $spmtwin sweep sweeps/haptic_delay_sweep.yaml --jobs "$(nproc)" --out "$report/sweep_haptic" 2> "$report/sweep_haptic.log"
 $spmtwin merge "$report"/sweep_haptic/sweep_*_of_1.csv --out "$report/sweep_haptic.json" 2>> "$report/sweep_haptic.log"
+# The issue's delay target, one run per passivity layer: 2000 N/m, 50 ms each way, scale 0.5.
+for layer in tdpn wave; do
+  $spmtwin run sim/scenarios/haptic_palpation.yaml --out "$report/haptic_delay_$layer" --quiet \
+    --set tissue.stiffness_N_per_m=2000 --set 'controllers[1].params.delay_s=0.05' \
+    --set 'controllers[1].params.force_feedback.scale=0.5' \
+    --set "controllers[1].params.passivity={method: $layer}" --set 'snapshots.times_s=[]'
+  $python scripts/plot_haptics.py "$report/haptic_delay_$layer/log.csv" "$report/haptic_delay_$layer.png" \
+    --title "2000 N/m, 50 ms each way, scale 0.5, passivity: $layer" > /dev/null
+done
 
 echo "reproduce: Figure 7 (dexterity)" >&2
 $spmtwin dexterity --out "$report/dexterity" 2> "$report/dexterity.log"

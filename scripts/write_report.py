@@ -410,6 +410,15 @@ def haptics_text(report):
             w(f"- {names[layer]}: 2000 N/m at 50 ms stable at {sum(cells_2000_50)} of {len(cells_2000_50)} "
               f"feedback scales; every cell up to 2000 N/m and 50 ms: {sum(upto)} of {len(upto)} stable.")
         w("")
+    for layer, name in (("tdpn", "the TDPN"), ("wave", "wave variables")):
+        path = os.path.join(report, f"haptic_delay_{layer}", "summary.json")
+        if not os.path.exists(path):
+            continue
+        st = load(path)["teleop"]["stability"]
+        w(f"2000 N/m, 50 ms each way, scale 0.5, with {name}: tissue force {st['tissue_force_mean_N']:.2f} N "
+          f"+- {st['oscillation_percent']:.1f} % during the hold, {st['left_tissue_ticks']} ticks off the tissue "
+          f"(`haptic_delay_{layer}`).\n")
+        w(f"![force under delay, {name}](haptic_delay_{layer}.png)\n")
     return "\n".join(lines) + "\n"
 
 

@@ -256,6 +256,49 @@ TEST(Cli, ModelRenderAndRun) {
   EXPECT_NE(provenance.at("compiler").get<std::string>(), "");
 }
 
+// `run --set KEY=VALUE` changes the scenario for this run (checked as the file would be) and
+// summary.json lists the settings; a bad setting is refused naming it, exit 2, nothing run.
+TEST(Cli, RunSetChangesTheScenarioAndTheSummarySaysSo) {
+  const std::string model = std::string(SPMTWIN_SOURCE_DIR) + "/models/master.xml";
+  const std::string scenario = TempPath("set_scenario.yaml"), out = TempPath("set_out");
+  std::ofstream(scenario) << "duration_s: 0.2\nmodel: " << model
+                          << "\nhand: {kind: random, seed: 2, segment_s: 0.2}\n"
+                          << "controllers: [{builtin: fkm_monitor, params: {methods: [serial]}}]\n";
+  const CliRun run =
+      Spmtwin("run " + scenario + " --out " + out +
+              " --set duration_s=0.1 --set 'controllers[0].params.methods=[classic]'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("ok after 0.100 s simulated (100 ticks)"), std::string::npos) << run.err;
+  std::ifstream summary(out + "/summary.json");
+  const nlohmann::json json = nlohmann::json::parse(summary);
+  EXPECT_EQ(json.at("settings"),
+            nlohmann::json({"duration_s=0.1", "controllers[0].params.methods=[classic]"}));
+  EXPECT_TRUE(json.at("methods").contains("classic"));
+  EXPECT_FALSE(json.at("methods").contains("serial"));
+  const struct {
+    std::string setting, message;
+  } cases[] = {
+      {"duration_s", "--set duration_s: expected KEY=VALUE"},
+      {"=1", "--set =1: expected KEY=VALUE"},
+      {"duration_s=[1", "--set duration_s=[1: the value is not YAML"},
+      {"controllers[3].params.methods=[serial]", "controllers has 1 entries: no [3]"},
+      {"duration_s.x=1", "duration_s is a value, not a mapping"},
+      // The value has no line in the file: the error names the key alone.
+      {"duration_s=-1", scenario + ": duration_s: "},
+      {"hand.sed=1", scenario + ": hand.sed: unknown key"},
+      {"controllers[0].params.methods=[fastest]",
+       "controllers[0].params.methods: unknown method 'fastest'"},
+  };
+  for (const auto& c : cases) {
+    const CliRun bad =
+        Spmtwin("run " + scenario + " --out " + TempPath("set_bad") + " --set '" + c.setting + "'");
+    EXPECT_EQ(bad.exit_code, 2) << c.setting;
+    EXPECT_NE(bad.err.find(c.message), std::string::npos)
+        << "expected '" << c.message << "' in '" << bad.err << "'";
+  }
+  EXPECT_FALSE(std::filesystem::exists(TempPath("set_bad") + "/summary.json"));
+}
+
 // A run's log has the sensor readings under the names `spmtwin fkm` reads: replaying it
 // gives each forward model's answers of the run, to 1e-12 rad.
 TEST(Cli, ALogReplaysThroughFkm) {

@@ -92,15 +92,15 @@ TEST_F(ControllerPlugins, TheExampleWritesItsTorquesColumnsAndSummary) {
 TEST_F(ControllerPlugins, ParamsAreCheckedLikeEveryKeyOfTheFile) {
   EXPECT_NE(
       ErrorOf("{plugin: " + kExample + ", params: {damping: 0.02}}")
-          .find("controllers[2].params.damping: unknown key (known here: damping_Nms_per_rad)"),
+          .find("controllers[1].params.damping: unknown key (known here: damping_Nms_per_rad)"),
       std::string::npos)
       << ErrorOf("{plugin: " + kExample + ", params: {damping: 0.02}}");
   EXPECT_NE(ErrorOf("{plugin: " + kExample + ", params: {damping_Nms_per_rad: -1}}")
-                .find("controllers[2].params.damping_Nms_per_rad: must be a finite number >= 0"),
+                .find("controllers[1].params.damping_Nms_per_rad: must be a finite number >= 0"),
             std::string::npos);
   EXPECT_NE(
       ErrorOf("{plugin: " + kExample + ", params: {damping_Nms_per_rad: soft}}")
-          .find("controllers[2].params.damping_Nms_per_rad: expected a finite number, got 'soft'"),
+          .find("controllers[1].params.damping_Nms_per_rad: expected a finite number, got 'soft'"),
       std::string::npos);
   EXPECT_EQ(ErrorOf("{plugin: " + kExample + "}"), "accepted");  // the default damping
 }
@@ -112,14 +112,14 @@ TEST_F(ControllerPlugins, BadPluginsAreRefusedWithTheReason) {
     std::string path, expected;
   } cases[] = {
       {"/nonexistent/libnothing.so",
-       "controllers[2].plugin: no such file: /nonexistent/libnothing.so"},
-      {(dir_ / "not_a_library.so").string(), "controllers[2].plugin: cannot load the library:"},
+       "controllers[1].plugin: no such file: /nonexistent/libnothing.so"},
+      {(dir_ / "not_a_library.so").string(), "controllers[1].plugin: cannot load the library:"},
       {kFaulty + "/libtest_plugin_no_symbol.so", "does not export spmtwin_controller_plugin()"},
       {kFaulty + "/libtest_plugin_wrong_abi.so",
        "was built for controller ABI version " + std::to_string(kControllerAbiVersion + 41) +
            ", this spmtwin has version " + std::to_string(kControllerAbiVersion) + ": rebuild it"},
       {kFaulty + "/libtest_plugin_throws_at_build.so",
-       "controllers[2]: the faulty controller cannot be built: no motor here"},
+       "controllers[1]: the faulty controller cannot be built: no motor here"},
   };
   for (const auto& c : cases) {
     const std::string error = ErrorOf("{plugin: " + c.path + "}");
@@ -140,7 +140,7 @@ TEST_F(ControllerPlugins, APluginThatThrowsAtATickStopsTheRunKeepingTheLog) {
   const RunSummary summary = RunScenario(LoadScenario(scenario), (dir_ / "out").string(), nullptr);
   EXPECT_EQ(summary.status, RunStatus::kError);
   EXPECT_EQ(summary.reason, FailureReason::kControllerError);
-  EXPECT_EQ(summary.message, "controllers[2] (faulty) failed at t = 0.1000 s: sensor cable cut");
+  EXPECT_EQ(summary.message, "controllers[1] (faulty) failed at t = 0.1000 s: sensor cable cut");
   EXPECT_EQ(summary.ticks, 100);
   std::ifstream json_file(dir_ / "out" / "summary.json");
   const nlohmann::json json = nlohmann::json::parse(json_file);

@@ -198,6 +198,7 @@ TEST_F(Haptics, WaveVariablesHoldStiffContactUnderDelay) {
   EXPECT_GT(wave["force_feedback"]["master_observer_min_J"].get<double>(), -1e-3);
   EXPECT_GT(wave["force_feedback"]["slave_observer_min_J"].get<double>(), -1e-3);
   EXPECT_GT(wave["force_feedback"]["wave_compliance_max_m"].get<double>(), 0.0);
+  EXPECT_GT(wave["force_feedback"]["passivity_dissipated_J"].get<double>(), 0.0);  // the dampers
 }
 
 TEST_F(Haptics, TheGravityCompensatedMasterStaysWhereTheHandLeavesIt) {

@@ -150,17 +150,19 @@ TEST_F(ScenarioRun, BadFilesGiveClearErrors) {
        "scenario.yaml:2:8: model: no such file: /nonexistent/master.xml"},
       {ShortScenario(
            "controllers: [{builtin: fkm_monitor, params: {methods: [classic, fastest]}}]\n"),
-       "controllers[1].params.methods: unknown method 'fastest' (classic, improved, serial, fused)"},
+       "controllers[0].params.methods: unknown method 'fastest' (classic, improved, serial, "
+       "fused)"},
       {ShortScenario(
            "controllers: [{builtin: fkm_monitor, params: {methods: [serial, serial]}}]\n"),
-       "controllers[1].params.methods: 'serial' is listed twice"},
+       "controllers[0].params.methods: 'serial' is listed twice"},
       {ShortScenario("controllers: [{builtin: fkm_monitor, params: {method: serial}}]\n"),
-       "controllers[1].params.method: unknown key (known here: classic_tracking, fused_joints, methods, "
+       "controllers[0].params.method: unknown key (known here: classic_tracking, fused_joints, "
+       "methods, "
        "phi_min_theta_deg, phi_reference)"},
       {ShortScenario("controllers: [{builtin: kalman}]\n"),
-       "controllers[1].builtin: unknown controller 'kalman' (built-in: fkm_monitor, teleop"},
+       "controllers[0].builtin: unknown controller 'kalman' (built-in: fkm_monitor, teleop"},
       {ShortScenario("controllers: [{builtin: fkm_monitor, plugin: x.so}]\n"),
-       "controllers[1]: give exactly one of"},
+       "controllers[0]: give exactly one of"},
       {ShortScenario("controllers: []\n"), "controllers: expected a list of controllers"},
       {ShortScenario("methods: [classic]\n"), "methods: is now a controller's parameter"},
       {ShortScenario("snapshots: {times_s: [0], cameras: [fisheye]}\n"),
@@ -211,9 +213,9 @@ TEST_F(ScenarioRun, BadFilesGiveClearErrors) {
       {ShortScenario("sensors: {base: {backlash_deg: -0.1}}\n"),
        "sensors.base.backlash_deg: must be in [0, 5] deg"},
       {ShortScenario("controllers: [{builtin: fkm_monitor, params: {phi_reference: paper}}]\n"),
-       "controllers[1].params.phi_reference: expected truth"},
+       "controllers[0].params.phi_reference: expected truth"},
       {ShortScenario("controllers: [{builtin: fkm_monitor, params: {phi_min_theta_deg: 95}}]\n"),
-       "controllers[1].params.phi_min_theta_deg: must be in [0, 90] deg"},
+       "controllers[0].params.phi_min_theta_deg: must be in [0, 90] deg"},
   };
   for (const Case& c : cases) {
     const std::string error = ErrorOf(c.text);

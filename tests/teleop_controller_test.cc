@@ -65,7 +65,7 @@ TEST_F(TeleopScenario, BadTeleopParamsAreRefused) {
       return std::string(error.what());
     }
   };
-  const std::string where = "controllers[1].params";
+  const std::string where = "controllers[0].params";
   EXPECT_NE(
       error_of(kTeleopModel, "{clutch_s: [[0.5, 0.2]]}").find(where + ".clutch_s: each interval"),
       std::string::npos);
@@ -99,7 +99,8 @@ class TeleopTicks : public testing::MujocoTest {
                                 Eigen::Matrix3d::Identity()));
   }
   TeleopController Make(const TeleopOptions& options) {
-    static const kin::AsBuiltDevice nominal = kin::AsBuiltDevice::Nominal(kin::MasterGeometry::Default());
+    static const kin::AsBuiltDevice nominal =
+        kin::AsBuiltDevice::Nominal(kin::MasterGeometry::Default());
     return TeleopController(nominal, model_.get(), data_.get(), &readings_, 1000.0, options);
   }
   // One tick of `controller` at time t with the master's platform at R (readings refreshed).

@@ -108,8 +108,7 @@ int RunRender(const RenderOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const render::RenderModule& module = sim::LoadRenderModule();
   const std::unique_ptr<render::FrameRenderer> renderer =
-      module.make_renderer(model.get(), options.width, options.height,
-                           render::kModelMultisamples);
+      module.make_renderer(model.get(), options.width, options.height, render::kModelMultisamples);
   const double setup_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   std::vector<double> times_ms;
@@ -134,6 +133,7 @@ int RunRender(const RenderOptions& options) {
 
 struct RunOptions {
   std::string scenario, out;
+  std::vector<std::string> settings;  // --set KEY=VALUE
   bool quiet = false, overwrite = false;
 };
 
@@ -150,7 +150,7 @@ int ExitCodeOf(const sim::RunSummary& summary) {
 }
 
 int RunRun(const RunOptions& options) {
-  const io::Scenario scenario = sim::LoadScenario(options.scenario);
+  const io::Scenario scenario = sim::LoadScenario(options.scenario, options.settings);
   const std::string out = options.out.empty() ? scenario.output_dir : options.out;
   sim::RunOptions run_options;
   run_options.overwrite = options.overwrite;
@@ -264,7 +264,8 @@ void AddSimCommands(CLI::App& app, int& exit_code) {
       "trajectory, the forward models on its sensors at every control tick, compared with\n"
       "the simulated ground truth. Writes log.csv (one row per tick), summary.json, the PNG\n"
       "snapshots and the MP4 videos the scenario asks for (`snapshots:`, `video:`; drawn on a\n"
-      "worker thread from states copied at the ticks). The output folder is claimed for the run: one another live run writes into,\n"
+      "worker thread from states copied at the ticks). The output folder is claimed for the run: "
+      "one another live run writes into,\n"
       "or one holding a previous run's outputs (unless --overwrite), is refused.\n"
       "Exit code 0: ok; 1: the simulation diverged (summary.json says why, the log keeps\n"
       "every tick before); 2: a bad scenario file, model or controller, a refused output\n"
@@ -276,6 +277,12 @@ void AddSimCommands(CLI::App& app, int& exit_code) {
   run->add_flag("--overwrite", run_options->overwrite,
                 "Replace the outputs of a previous run in the folder");
   run->add_flag("--quiet", run_options->quiet, "No progress or summary on standard error");
+  run->add_option(
+         "--set", run_options->settings,
+         "KEY=VALUE on top of the scenario, repeatable: KEY a dotted path as in sweeps\n"
+         "(tissue.stiffness_N_per_m=2000, controllers[1].params.delay_s=0.05), VALUE\n"
+         "YAML ('controllers[1].params.passivity={method: wave}'); summary.json lists them")
+      ->take_all();
   run->callback(
       [run_options, &exit_code] { exit_code = Guarded([&] { return RunRun(*run_options); }); });
 }

@@ -362,6 +362,9 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
     // The slave port books the motion the servos were sent, against the measured effort.
     const Eigen::Vector4d flow = SlaveFlow(previous_pose, now.commanded);
     slave_port_.Account(measured, flow, arrived.in_J, control_period_s_);
+    if (options_.haptics.wave())  // the matched end's damper
+      wave_dissipated_J_ +=
+          flow.dot(options_.haptics.wave_impedance.cwiseProduct(flow)) * control_period_s_;
     to_master_.Push(tick.time_s,
                     {measured.head<3>(), measured(3), slave_port_.in_J(),
                      kin::WaveFromSlave(wave_force_, options_.haptics.wave_impedance)});
@@ -478,6 +481,8 @@ void TeleopController::RenderFeedback(const ControlTick& tick, const kin::FkmRes
         -kin::WaveMasterForce(velocity_S, arrived.wave, options_.haptics.wave_impedance);
     effort.head<3>() = map.rotation_scale * (map.R_SM.transpose() * on_master_S.head<3>());
     effort(3) = map.insertion_scale * on_master_S(3);
+    wave_dissipated_J_ +=
+        velocity_S.dot(options_.haptics.wave_impedance.cwiseProduct(velocity_S)) * dt;
   } else if (render && options_.haptics.force_feedback) {
     effort.head<3>() = scale * map.rotation_scale * (map.R_SM.transpose() * arrived.moment_S_Nm);
     effort(3) = scale * map.insertion_scale * arrived.axial_N;
@@ -694,7 +699,8 @@ TeleopSummary TeleopController::summary() const {
     s.window_contact_force_mean_N = window_contact_sum_ / n;
     s.window_contact_force_std_N = std_of(window_contact_sum_, window_contact_sum_squares_);
   }
-  s.passivity_dissipated_J = master_port_.dissipated_J() + slave_port_.dissipated_J();
+  s.passivity_dissipated_J =
+      master_port_.dissipated_J() + slave_port_.dissipated_J() + wave_dissipated_J_;
   s.master_observer_min_J = master_port_.min_observer_J();
   s.slave_observer_min_J = slave_port_.min_observer_J();
   return s;

@@ -171,7 +171,8 @@ struct TeleopSummary {
   double environment_moment_peak_Nm = 0.0, moment_rms_error_Nm = 0.0;
   double environment_axial_peak_N = 0.0, axial_rms_error_N = 0.0;
   long feedback_saturated_ticks = 0;
-  double passivity_dissipated_J = 0.0;                             // by both controllers
+  double passivity_dissipated_J =
+      0.0;  // by the layer: the TDPN's controllers or the waves' dampers
   double master_observer_min_J = 0.0, slave_observer_min_J = 0.0;  // < 0: the channel was active
   long master_pc_ticks = 0, slave_pc_ticks = 0;                    // ticks a controller acted
   // Wave variables: the largest compliance of the slave (rotation, rad; insertion, m).
@@ -261,6 +262,7 @@ class TeleopController : public Controller {
   // vector in the slave's base, rad; insertion, m) and its value at the last engage.
   Eigen::Vector4d wave_received_ = Eigen::Vector4d::Zero();
   Eigen::Vector4d wave_force_ = Eigen::Vector4d::Zero();
+  double wave_dissipated_J_ = 0.0;  // by the dampers b at both ends
   Eigen::Vector4d wave_compliance_ = Eigen::Vector4d::Zero();
   Eigen::Vector4d wave_compliance_at_engage_ = Eigen::Vector4d::Zero();
   bool fault_ = false;

@@ -116,6 +116,8 @@ nlohmann::ordered_json SummaryDocument(const io::Scenario& scenario, const RunSu
   SummaryJson j;
   j.Text("scenario", scenario.name);
   j.Text("source", scenario.source);
+  // --set KEY=VALUE on top of the file, as given.
+  if (!scenario.settings.empty()) j.Texts("settings", scenario.settings);
   // What ran it: the build and the exact scenario file (a digest of its bytes).
   const io::BuildInfoData& build = io::BuildInfo();
   j.BeginObject("provenance");
@@ -146,7 +148,7 @@ nlohmann::ordered_json SummaryDocument(const io::Scenario& scenario, const RunSu
   j.Number("encode", video.encoder_cpu_seconds());
   j.Number("total", r.loop_cpu_s + worker.cpu_seconds() + video.encoder_cpu_seconds());
   j.Number("process", io::ProcessCpuSeconds());  // all of this process's threads (a sweep's other
-  j.EndObject();                              // runs too, Mesa's threads) and its encoders
+  j.EndObject();                                 // runs too, Mesa's threads) and its encoders
   if (twin != nullptr) {
     for (const Recorder* recorder : twin->summary_recorders()) recorder->Summarize(j);
   }
@@ -190,8 +192,10 @@ std::string_view ToString(FailureReason reason) {
   return "unknown";
 }
 
-io::Scenario LoadScenario(const std::string& path) {
-  io::Scenario scenario = io::LoadScenarioFile(path);
+io::Scenario LoadScenario(const std::string& path) { return LoadScenario(path, {}); }
+
+io::Scenario LoadScenario(const std::string& path, const std::vector<std::string>& settings) {
+  io::Scenario scenario = io::LoadScenarioFile(path, settings);
   CheckTwinBuilds(scenario);
   return scenario;
 }
@@ -247,7 +251,7 @@ RunSummary RunScenario(const io::Scenario& scenario, const std::string& output_d
       summary.status != RunStatus::kInterrupted) {
     video.Abort("the run failed");
   }
-  if (twin) {                             // how far it got, also when it stopped early
+  if (twin) {  // how far it got, also when it stopped early
     summary.simulated_s = twin->data()->time;
     summary.steps = twin->loop().steps();
     summary.ticks = twin->loop().ticks();

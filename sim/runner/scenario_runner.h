@@ -19,6 +19,8 @@ namespace spmtwin::sim {
 // Reads a scenario file and checks all of it, the controllers' params included (by
 // building its twin once). Throws io::InputError naming the file, line and key.
 io::Scenario LoadScenario(const std::string& path);
+// The same with KEY=VALUE settings on top of the file (io::LoadScenarioFile's).
+io::Scenario LoadScenario(const std::string& path, const std::vector<std::string>& settings);
 // Builds the twin of a scenario already read, once, to check what only the twin checks
 // (the controllers' params, the model's parts and cameras); throws io::InputError.
 void CheckTwinBuilds(const io::Scenario& scenario);
@@ -53,11 +55,12 @@ struct RunSummary {
   std::string message;
   double simulated_s = 0.0;
   long steps = 0, ticks = 0;
-  double wall_s = 0.0;                       // the whole run
-  double loop_cpu_s = 0.0;                   // CPU of the thread that loaded and ran it
-  double sim_seconds_per_wall_second = 0.0;  // stepping, control and logging (images drawn elsewhere)
-  nlohmann::ordered_json json;               // what summary.json holds
-  bool summary_written = false;              // summary.json is in place, whole
+  double wall_s = 0.0;      // the whole run
+  double loop_cpu_s = 0.0;  // CPU of the thread that loaded and ran it
+  double sim_seconds_per_wall_second =
+      0.0;                       // stepping, control and logging (images drawn elsewhere)
+  nlohmann::ordered_json json;   // what summary.json holds
+  bool summary_written = false;  // summary.json is in place, whole
   bool ok() const { return status == RunStatus::kOk; }
 };
 
