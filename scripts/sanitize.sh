@@ -12,7 +12,10 @@ flags="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=al
 # all run in build/.
 # -O1 -g1 (line tables only): the instrumented build compiles in about half the time of
 # RelWithDebInfo (-O2 -g), and the reports still name file and line.
+# The test sources themselves at -O0 (SPMTWIN_TEST_CXX_FLAGS): what they test runs in the
+# libraries, at -O1; they compile in about 60 % of the time.
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=None -DSPMTWIN_BUILD_BENCH=OFF -DSPMTWIN_BUILD_PYTHON=OFF \
+  -DSPMTWIN_TEST_CXX_FLAGS=-O0 \
   -DCMAKE_CXX_FLAGS="$flags -O1 -g1" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
   -DCMAKE_MODULE_LINKER_FLAGS="$flags" >/dev/null
 cmake --build build-asan --parallel "$(nproc)"

@@ -5,10 +5,16 @@ target_compile_definitions(spmtwin_test_support PUBLIC
   SPMTWIN_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SPMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# Extra compile options for the test executables' own sources only (the libraries they test
+# keep the build's flags): scripts/sanitize.sh gives -O0, since the instrumented test sources
+# compile in about 60 % of the time at -O0 and what they test runs in the libraries.
+set(SPMTWIN_TEST_CXX_FLAGS "" CACHE STRING "Extra compile options for the test sources")
+
 # spmtwin_add_test(NAME source... [LIBS lib...]): one gtest executable, its tests discovered.
 function(spmtwin_add_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_compile_options(${name} PRIVATE ${SPMTWIN_TEST_CXX_FLAGS})
   target_link_libraries(${name} PRIVATE spmtwin_test_support GTest::gtest_main ${ARG_LIBS}
                                         spmtwin_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
