@@ -30,7 +30,9 @@ controllers:
       start_insertion_m: 0.08       # the jaws 3.4 cm above the tissue
       force_feedback: {source: sensor, scale: 1.0}   # 1: the slave's wrench, power for power
       delay_s: 0.0
-      passivity: {enabled: true}
+      passivity: {enabled: true}    # tdpn: no delay here. Under delay use {method: wave}: wave
+                                    # variables hold 2000 N/m at 50 ms where the TDPN chatters
+                                    # (README "Delay and passivity")
       follow_error_deg: 10
       stability_window_s: [[4.3, 5.5]]   # the hand holds still, pressing: the verdict
       command_filter_hz: 20         # the realistic sensors' noise kept off the slave
