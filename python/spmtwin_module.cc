@@ -137,8 +137,8 @@ py::tuple Ikm(const PyGeometry& g, const py::object& quaternions) {
   return py::make_tuple(joints, Statuses(statuses));
 }
 
-py::tuple Fkm(const PyGeometry& geometry, const std::string& method_name,
-              const py::object& joints, bool track, bool covariance) {
+py::tuple Fkm(const PyGeometry& geometry, const std::string& method_name, const py::object& joints,
+              bool track, bool covariance) {
   const std::optional<spmtwin::kin::FkmMethod> method = spmtwin::kin::ParseFkmMethod(method_name);
   if (covariance && method != spmtwin::kin::FkmMethod::kFused)
     throw py::value_error("covariance: only the fused method estimates one");
@@ -216,10 +216,15 @@ py::tuple Jacobian(const PyGeometry& g, const py::object& quaternions) {
   return py::make_tuple(jacobians, dexterity, Statuses(statuses));
 }
 
-py::object RunScenario(const std::string& path, const std::string& out) {
+py::object RunScenario(const std::string& path, const std::string& out, const py::dict& settings) {
+  // Each KEY: VALUE as `spmtwin run --set KEY=VALUE`, the value written as JSON (which is YAML).
+  std::vector<std::string> lines;
+  const py::object dumps = py::module_::import("json").attr("dumps");
+  for (const auto& [key, value] : settings)
+    lines.push_back(py::str(key).cast<std::string>() + "=" + dumps(value).cast<std::string>());
   spmtwin::io::Scenario scenario;
   try {
-    scenario = spmtwin::sim::LoadScenario(path);
+    scenario = spmtwin::sim::LoadScenario(path, lines);
   } catch (const spmtwin::io::InputError& error) {
     throw py::value_error(error.what());
   }
@@ -340,8 +345,8 @@ class PyTwin {
     }
     if (twin_->done()) {
       throw std::runtime_error("the run has ended (" + twin_->status() +
-                            (twin_->message().empty() ? "" : ": " + twin_->message()) +
-                            "): reset() starts it again");
+                               (twin_->message().empty() ? "" : ": " + twin_->message()) +
+                               "): reset() starts it again");
     }
     try {
       py::gil_scoped_release release;
@@ -400,13 +405,12 @@ PYBIND11_MODULE(spmtwin, m) {
   m.def(
       "ikm", &Ikm, py::arg("geometry"), py::arg("quaternions"),
       "Inverse kinematics: N x 4 unit quaternions (w, x, y, z) -> (N x 11 joint angles, statuses)");
-  m.def(
-      "fkm", &Fkm, py::arg("geometry"), py::arg("method"), py::arg("joints"),
-      py::arg("track") = false, py::arg("covariance") = false,
-      "A forward model (classic, improved, serial, fused) over N x 11 joint angles (the method "
-      "reads its own inputs) -> (N x 4 quaternions with w >= 0, statuses); track: rows seeded by "
-      "the previous; covariance (fused): (quaternions, N x 3 x 3 covariances in rad^2 of the "
-      "rotation vector in the base frame, statuses)");
+  m.def("fkm", &Fkm, py::arg("geometry"), py::arg("method"), py::arg("joints"),
+        py::arg("track") = false, py::arg("covariance") = false,
+        "A forward model (classic, improved, serial, fused) over N x 11 joint angles (the method "
+        "reads its own inputs) -> (N x 4 quaternions with w >= 0, statuses); track: rows seeded by "
+        "the previous; covariance (fused): (quaternions, N x 3 x 3 covariances in rad^2 of the "
+        "rotation vector in the base frame, statuses)");
   m.def("jacobian", &Jacobian, py::arg("geometry"), py::arg("quaternions"),
         "J = A^-1 B (omega = J thetadot) and the dexterity at N orientations -> (N x 3 x 3, N, "
         "statuses)");
@@ -428,18 +432,22 @@ PYBIND11_MODULE(spmtwin, m) {
       .def("step", &PyTwin::Step, py::arg("ctrl") = py::none(),
            "Adds ctrl (array of len(actuators), or None for zeros) at this tick, steps to the "
            "next; its observation")
-      .def("observation", [](const PyTwin& t) { return Observation(t.twin()); },
-           "The paused tick's observation")
+      .def(
+          "observation", [](const PyTwin& t) { return Observation(t.twin()); },
+          "The paused tick's observation")
       .def_property_readonly("actuators", &PyTwin::Actuators, "The model's actuator names")
       .def_property_readonly("time_s", [](const PyTwin& t) { return t.twin().time_s(); })
       .def_property_readonly("tick", [](const PyTwin& t) { return t.twin().tick(); })
-      .def_property_readonly("done", [](const PyTwin& t) { return t.twin().done(); },
-                             "The run has ended (its duration, a divergence or an error)")
-      .def_property_readonly("status", [](const PyTwin& t) { return t.twin().status(); },
-                             "running, ok, diverged or error")
+      .def_property_readonly(
+          "done", [](const PyTwin& t) { return t.twin().done(); },
+          "The run has ended (its duration, a divergence or an error)")
+      .def_property_readonly(
+          "status", [](const PyTwin& t) { return t.twin().status(); },
+          "running, ok, diverged or error")
       .def_property_readonly("message", [](const PyTwin& t) { return t.twin().message(); })
-      .def_property_readonly("control_period_s",
-                             [](const PyTwin& t) { return 1.0 / t.twin().scenario().control_rate_hz; })
+      .def_property_readonly(
+          "control_period_s",
+          [](const PyTwin& t) { return 1.0 / t.twin().scenario().control_rate_hz; })
       .def_property_readonly(
           "qpos", [](const PyTwin& t) { return Copy(t.twin().data()->qpos, t.twin().model()->nq); },
           "MuJoCo's qpos at the tick (a copy)")
@@ -450,6 +458,9 @@ PYBIND11_MODULE(spmtwin, m) {
           "ctrl", [](const PyTwin& t) { return Copy(t.twin().data()->ctrl, t.twin().model()->nu); },
           "What the scenario's controllers set at this tick (before step adds yours)");
   m.def("run_scenario", &RunScenario, py::arg("path"), py::arg("out") = "",
+        py::arg("settings") = py::dict(),
         "Runs a scenario file (outputs in `out`, default the scenario's); returns summary.json as "
-        "a dict");
+        "a dict. `settings`: {key path: value} on top of the file, as `spmtwin run --set` (e.g. "
+        "{'tissue.stiffness_N_per_m': 2000, 'controllers[1].params.passivity': {'method': "
+        "'wave'}}); ValueError for a bad one");
 }

@@ -199,6 +199,23 @@ def test_run_scenario_returns_the_summary(tmp_path):
         spmtwin.run_scenario(str(bad))
 
 
+def test_run_scenario_takes_settings_as_the_command_line_does(tmp_path):
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text(f"duration_s: 0.2\nmodel: {SOURCE}/models/master.xml\n"
+                        "hand: {kind: random, seed: 1, segment_s: 0.2}\n"
+                        "controllers: [{builtin: fkm_monitor, params: {methods: [serial]}}]\n")
+    summary = spmtwin.run_scenario(str(scenario), out=str(tmp_path / "out"),
+                                   settings={"duration_s": 0.1, "controllers[0].params.methods": ["classic"]})
+    assert summary["ticks"] == 100
+    assert summary["settings"] == ["duration_s=0.1", 'controllers[0].params.methods=["classic"]']
+    assert "classic" in summary["methods"] and "serial" not in summary["methods"]
+    with pytest.raises(ValueError, match="duration_s: "):
+        spmtwin.run_scenario(str(scenario), out=str(tmp_path / "bad"), settings={"duration_s": -1})
+    with pytest.raises(ValueError, match="no \\[3\\]"):
+        spmtwin.run_scenario(str(scenario), out=str(tmp_path / "bad"),
+                             settings={"controllers[3].params.methods": ["classic"]})
+
+
 def short_scenario(tmp_path, duration_s=0.1, extra=""):
     scenario = tmp_path / "twin.yaml"
     scenario.write_text(f"duration_s: {duration_s}\nmodel: {SOURCE}/models/master.xml\n"
