@@ -558,6 +558,7 @@ std::string SetKeyPath(YAML::Node document, const std::string& path, const YAML:
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const PathStep& step = steps[i];
     const bool last = i + 1 == steps.size();
+    if (node.IsSequence()) return fmt::format("{} is a list: name an entry, {}[i]", walked, walked);
     if (!node.IsMap() && !node.IsNull()) return fmt::format("{} is a value, not a mapping", walked);
     walked += (walked.empty() ? "" : ".") + step.name;
     if (step.index < 0) {
@@ -594,6 +595,9 @@ Scenario LoadScenarioFile(const std::string& path, const std::vector<std::string
       throw InputError(
           fmt::format("--set {}: expected KEY=VALUE, e.g. tissue.stiffness_N_per_m=2000", setting));
     const std::string key = setting.substr(0, equals);
+    if (equals + 1 == setting.size())
+      throw InputError(
+          fmt::format("--set {}: no value after '=' (write [] or {{}} for empty)", setting));
     YAML::Node value;
     try {
       value = YAML::Load(setting.substr(equals + 1));

@@ -6,15 +6,17 @@ target_compile_definitions(spmtwin_test_support PUBLIC
   SPMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Extra compile options for the test executables' own sources only (the libraries they test
-# keep the build's flags): scripts/sanitize.sh gives -O0, since the instrumented test sources
-# compile in about 60 % of the time at -O0 and what they test runs in the libraries.
+# keep the build's flags; header-only parts a test includes, e.g. the delay line, compile
+# with the test): scripts/sanitize.sh gives -O0, the instrumented test sources compiling in
+# about 60 % of the time. Space-separated, e.g. "-O0 -g0".
 set(SPMTWIN_TEST_CXX_FLAGS "" CACHE STRING "Extra compile options for the test sources")
+separate_arguments(spmtwin_test_cxx_flags UNIX_COMMAND "${SPMTWIN_TEST_CXX_FLAGS}")
 
 # spmtwin_add_test(NAME source... [LIBS lib...]): one gtest executable, its tests discovered.
 function(spmtwin_add_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
-  target_compile_options(${name} PRIVATE ${SPMTWIN_TEST_CXX_FLAGS})
+  target_compile_options(${name} PRIVATE ${spmtwin_test_cxx_flags})
   target_link_libraries(${name} PRIVATE spmtwin_test_support GTest::gtest_main ${ARG_LIBS}
                                         spmtwin_warnings)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)

@@ -283,12 +283,21 @@ TEST(Cli, RunSetChangesTheScenarioAndTheSummarySaysSo) {
       {"duration_s=[1", "--set duration_s=[1: the value is not YAML"},
       {"controllers[3].params.methods=[serial]", "controllers has 1 entries: no [3]"},
       {"duration_s.x=1", "duration_s is a value, not a mapping"},
+      {"controllers.x=1", "controllers is a list: name an entry, controllers[i]"},
+      {"duration_s=", "--set duration_s=: no value after '='"},
       // The value has no line in the file: the error names the key alone.
       {"duration_s=-1", scenario + ": duration_s: "},
       {"hand.sed=1", scenario + ": hand.sed: unknown key"},
       {"controllers[0].params.methods=[fastest]",
        "controllers[0].params.methods: unknown method 'fastest'"},
   };
+  // One KEY=VALUE per --set, so the scenario may come after; a second word is refused.
+  EXPECT_EQ(
+      Spmtwin("run --set duration_s=0.1 " + scenario + " --out " + out + " --overwrite").exit_code,
+      0);
+  EXPECT_EQ(Spmtwin("run " + scenario + " --out " + out + " --overwrite --set duration_s=0.1 x=1")
+                .exit_code,
+            2);
   for (const auto& c : cases) {
     const CliRun bad =
         Spmtwin("run " + scenario + " --out " + TempPath("set_bad") + " --set '" + c.setting + "'");

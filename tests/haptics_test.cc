@@ -85,6 +85,9 @@ TEST(WaveVariables, TheEnvironmentNeverGetsMoreEnergyThanTheHandPutIn) {
   const double dt = 0.001;
   kin::DelayLine<Eigen::Vector4d> u_line(kDelayTicks * dt), v_line(kDelayTicks * dt),
       velocity_line(kDelayTicks * dt), echo_line(kDelayTicks * dt);
+  // The lines start empty (nothing in flight): what arrives before the first delay is zero.
+  for (kin::DelayLine<Eigen::Vector4d>* line : {&u_line, &v_line, &velocity_line, &echo_line})
+    line->Push(-1.0, Eigen::Vector4d::Zero());
   std::srand(3);
   const auto random4 = [](double amplitude) {
     return Eigen::Vector4d(Eigen::Vector4d::Random() * amplitude);
@@ -198,7 +201,42 @@ TEST_F(Haptics, WaveVariablesHoldStiffContactUnderDelay) {
   EXPECT_GT(wave["force_feedback"]["master_observer_min_J"].get<double>(), -1e-3);
   EXPECT_GT(wave["force_feedback"]["slave_observer_min_J"].get<double>(), -1e-3);
   EXPECT_GT(wave["force_feedback"]["wave_compliance_max_m"].get<double>(), 0.0);
-  EXPECT_GT(wave["force_feedback"]["passivity_dissipated_J"].get<double>(), 0.0);  // the dampers
+  EXPECT_GT(wave["force_feedback"]["passivity_dissipated_J"].get<double>(), 0.0);  // the damper
+  EXPECT_EQ(off["force_feedback"]["passivity_dissipated_J"].get<double>(), 0.0);   // no layer
+}
+
+// The slave's compliance in the twin is the wave's: while the force holds, (F(t - 2T) - F(t))
+// integrates to scale F T / b, T the one-way delay. At T = 2 ms a wave echoed one tick late
+// would make it 1.5 times that.
+TEST_F(Haptics, TheWaveCompliancePressesBackByTheDelayOverTheImpedance) {
+  const fs::path dir = testing::FreshTestDir();
+  io::Scenario scenario = LoadScenario(kScenarios + "haptic_palpation.yaml");
+  scenario.snapshots.times_s.clear();
+  YAML::Node params = scenario.controllers.at(1).params;
+  params["delay_s"] = 0.002;
+  params["force_feedback"]["scale"] = 0.5;
+  params["passivity"]["method"] = "wave";
+  scenario.controllers.at(1).params = params;
+  const RunSummary summary = RunScenario(scenario, (dir / "out").string(), nullptr);
+  ASSERT_EQ(summary.status, RunStatus::kOk) << summary.message;
+  std::ifstream in(dir / "out" / "log.csv");
+  io::CsvReader csv(in, "log.csv");
+  const int t = csv.RequireColumn("time_s"),
+            compliance = csv.RequireColumn("wave_compliance_axial_m"),
+            force = csv.RequireColumn("environment_axial_N");
+  double compliance_sum = 0.0, force_sum = 0.0;
+  int n = 0;
+  while (csv.Next()) {
+    if (csv.Number(t) < 4.5 || csv.Number(t) >= 5.5) continue;  // the hold
+    compliance_sum += csv.Number(compliance);
+    force_sum += csv.Number(force);
+    ++n;
+  }
+  ASSERT_GT(n, 900);
+  const double axial_b = 20.0;  // the default wave_impedance.axial_Ns_per_m
+  const double expected_m = 0.5 * (force_sum / n) * 0.002 / axial_b;  // < 0: back, off the tissue
+  EXPECT_LT(expected_m, -1e-5);
+  EXPECT_NEAR(compliance_sum / n, expected_m, 0.05 * std::abs(expected_m));
 }
 
 TEST_F(Haptics, TheGravityCompensatedMasterStaysWhereTheHandLeavesIt) {

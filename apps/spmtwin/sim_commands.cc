@@ -282,6 +282,7 @@ void AddSimCommands(CLI::App& app, int& exit_code) {
          "KEY=VALUE on top of the scenario, repeatable: KEY a dotted path as in sweeps\n"
          "(tissue.stiffness_N_per_m=2000, controllers[1].params.delay_s=0.05), VALUE\n"
          "YAML ('controllers[1].params.passivity={method: wave}'); summary.json lists them")
+      ->allow_extra_args(false)  // one KEY=VALUE per --set: the scenario may follow
       ->take_all();
   run->callback(
       [run_options, &exit_code] { exit_code = Guarded([&] { return RunRun(*run_options); }); });

@@ -45,7 +45,8 @@ std::unique_ptr<Controller> CreateTeleop(const ControllerContext& context) {
     }
   }
   if (options.haptics.has_stability_window() && context.slave_forces == nullptr)
-    context.params->Fail("stability_window_s", "the verdict reads the tissue: the model has none");
+    context.params->Fail("stability_window_s",
+                         "the verdict reads the tissue: the model has no slave with force sensing");
   if (options.haptics.force_feedback) {
     if (context.slave_forces == nullptr)
       context.params->Fail("force_feedback", "the model's slave has no force sensing");
@@ -264,7 +265,10 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
   sent.in_J = options_.haptics.feedback_scale > 0.0
                   ? master_port_.in_J() / options_.haptics.feedback_scale
                   : 0.0;
-  sent.wave_echo = wave_received_;
+  // Wave variables: the wave the master has now from the slave, v_m(t) (what it renders from
+  // below), echoed: the slave gets v_m(t - T) = v_s(t - 2T) with this sample.
+  if (options_.haptics.wave() && sent_to_master_)
+    sent.wave_echo = to_master_.Received(tick.time_s).wave;
   to_slave_.Push(tick.time_s, sent);
 
   // The slave's side, on what has arrived.
@@ -362,12 +366,13 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
     // The slave port books the motion the servos were sent, against the measured effort.
     const Eigen::Vector4d flow = SlaveFlow(previous_pose, now.commanded);
     slave_port_.Account(measured, flow, arrived.in_J, control_period_s_);
-    if (options_.haptics.wave())  // the matched end's damper
+    if (options_.haptics.wave())  // the matched end's damper, the layer's one dissipator
       wave_dissipated_J_ +=
           flow.dot(options_.haptics.wave_impedance.cwiseProduct(flow)) * control_period_s_;
     to_master_.Push(tick.time_s,
                     {measured.head<3>(), measured(3), slave_port_.in_J(),
                      kin::WaveFromSlave(wave_force_, options_.haptics.wave_impedance)});
+    sent_to_master_ = true;
     now.environment_moment_S_Nm = f.contact.moment_rcm_Nm;
     now.environment_axial_N = f.contact.force_N.dot(axis);
   }
@@ -470,7 +475,6 @@ void TeleopController::RenderFeedback(const ControlTick& tick, const kin::FkmRes
   // insertion = s slider, so F_slider = s F_axial.
   Eigen::Vector4d effort = Eigen::Vector4d::Zero();
   const bool render = valid && !master_clutched && !fault_ && mapping_.engaged();
-  wave_received_ = arrived.wave;
   if (render && options_.haptics.wave()) {
     // The master's end of the wave channel, in the slave's units: the handle's motion
     // mapped (omega_S = k R_SM omega_M, insertion rate = s slider rate), the force back.
@@ -481,8 +485,6 @@ void TeleopController::RenderFeedback(const ControlTick& tick, const kin::FkmRes
         -kin::WaveMasterForce(velocity_S, arrived.wave, options_.haptics.wave_impedance);
     effort.head<3>() = map.rotation_scale * (map.R_SM.transpose() * on_master_S.head<3>());
     effort(3) = map.insertion_scale * on_master_S(3);
-    wave_dissipated_J_ +=
-        velocity_S.dot(options_.haptics.wave_impedance.cwiseProduct(velocity_S)) * dt;
   } else if (render && options_.haptics.force_feedback) {
     effort.head<3>() = scale * map.rotation_scale * (map.R_SM.transpose() * arrived.moment_S_Nm);
     effort(3) = scale * map.insertion_scale * arrived.axial_N;
@@ -572,7 +574,7 @@ void TeleopController::Record(const ControlTick& tick, LogRow& row) {
     window_contact_sum_squares_ += t.environment_axial_N * t.environment_axial_N;
     if (slave_forces_ != nullptr) {
       const double tissue_N = slave_forces_->tissue_model_force_N;
-      ts.window_left_tissue_ticks += slave_forces_->tissue_indentation_m <= 0.0;
+      ts.window_left_tissue_ticks += slave_forces_->tissue_indentation_m < kTissueAtRest_m;
       window_tissue_sum_ += tissue_N;
       window_tissue_sum_squares_ += tissue_N * tissue_N;
     }

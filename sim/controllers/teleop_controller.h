@@ -39,6 +39,10 @@ namespace spmtwin::sim {
 // Where the force fed back to the master comes from (sim/slave_forces.h).
 enum class FeedbackSource { kSensor, kServoEstimate, kContact };
 
+// The stability verdict: the instrument has left the tissue when the tissue is back within
+// this of its rest (m; at rest the indentation reads 1e-20 m, pressed 0.2-2 mm).
+inline constexpr double kTissueAtRest_m = 1e-6;
+
 // The haptic side of the chain.
 struct HapticOptions {
   // The environment's moment about the RCM and its force along the instrument, mapped into
@@ -87,7 +91,7 @@ struct HapticOptions {
   double insertion_floor_m = 0.0;
   // The stability verdict's window (s): the hand holds still pressing the tissue; the
   // tissue's force (its spring and damper, k d + c d') must stay within 10 % of its mean
-  // (std) and the instrument never leave it (the indentation never back to 0). MuJoCo's
+  // (std) and the instrument never leave it (the indentation never back within 1 um of 0). MuJoCo's
   // contact force on the instrument is reported beside it (at light loads it drops to 0 for
   // single physics steps while the tissue stays pressed to micrometres). Empty: no verdict.
   std::pair<double, double> stability_window_s{0.0, 0.0};
@@ -178,7 +182,8 @@ struct TeleopSummary {
   // Wave variables: the largest compliance of the slave (rotation, rad; insertion, m).
   double wave_compliance_max_rad = 0.0, wave_compliance_max_m = 0.0;
   // Over the stability window: the tissue's force and the ticks the instrument had left it
-  // (indentation <= 0); the contact force along the instrument and the ticks without contact.
+  // (the tissue back within kTissueAtRest_m of its rest); the contact force along the
+  // instrument and the ticks without contact.
   double window_tissue_force_mean_N = 0.0, window_tissue_force_std_N = 0.0;
   double window_contact_force_mean_N = 0.0, window_contact_force_std_N = 0.0;
   long window_ticks = 0, window_left_tissue_ticks = 0, window_contact_lost_ticks = 0;
@@ -258,11 +263,11 @@ class TeleopController : public Controller {
   const SlaveForceReadings* slave_forces_;  // nullptr without force sensing
   std::unique_ptr<MasterStatics> motors_;   // with force feedback
   kin::PassivityPort master_port_, slave_port_;
-  // Wave variables: the wave the master last received, the slave's compliance (rotation
-  // vector in the slave's base, rad; insertion, m) and its value at the last engage.
-  Eigen::Vector4d wave_received_ = Eigen::Vector4d::Zero();
+  // Wave variables: the slave's compliance (rotation vector in the slave's base, rad;
+  // insertion, m) and its value at the last engage; whether the slave has sent anything.
+  bool sent_to_master_ = false;
   Eigen::Vector4d wave_force_ = Eigen::Vector4d::Zero();
-  double wave_dissipated_J_ = 0.0;  // by the dampers b at both ends
+  double wave_dissipated_J_ = 0.0;  // by the slave's matched damper b
   Eigen::Vector4d wave_compliance_ = Eigen::Vector4d::Zero();
   Eigen::Vector4d wave_compliance_at_engage_ = Eigen::Vector4d::Zero();
   bool fault_ = false;

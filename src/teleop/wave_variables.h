@@ -8,10 +8,10 @@
 //   u = (F + b xdot) / sqrt(2 b)   (master to slave),   v = (F - b xdot) / sqrt(2 b)   (back),
 // F the force each side puts on the channel and xdot its velocity. The power into the
 // channel at a port is (u^2 - v^2) / 2, so whatever the (constant) delay the channel only
-// stores what it is given: it is passive, and the loop with a passive hand and a passive
-// environment cannot go unstable, however stiff the environment. Unlike a time-domain
-// passivity controller it does not clip energy once it is spent: it shapes the loop (the
-// master feels the tissue in series with a spring b/T and a damper b, T the one-way delay).
+// stores what it is given: it is passive, and so is the loop of a passive hand, the channel
+// and a passive environment, however stiff the environment. Unlike a time-domain passivity
+// controller it does not clip energy once it is spent: it shapes the loop (the master feels
+// the tissue through a spring of about b/T in series, T the one-way delay, plus a damper b).
 //
 // The ends, per degree of freedom, F_s the force the slave puts on the environment:
 //   master: given its velocity xdot_m and the returned wave v_m, F_m = b xdot_m + sqrt(2b) v_m
@@ -23,6 +23,14 @@
 // pose (the wave's integral: no drift from integrating velocity estimates), plus a
 // compliance whose rate is WaveSlaveComplianceRate; the master renders the force that
 // arrives and the damper b.
+//
+// The argument is exact for these functions (tests/haptics_test.cc checks each end's power
+// against the waves' to 1e-12). The twin's teleop controller departs from it where a real
+// device would: its damper acts on the handle's velocity from the base encoders (50 Hz
+// low-pass) while the slave follows the forward model's pose through the command filter, the
+// slave's force passes a low-pass before its wave, and the slave's servos and rate limits
+// stand between its command and its motion. So the twin measures what it does not prove: the
+// TDPN's observers run beside the waves (observe only) and the stability verdict per run.
 #pragma once
 
 #include <Eigen/Core>
