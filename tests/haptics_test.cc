@@ -176,15 +176,12 @@ TEST_F(Haptics, PalpationMeetsTheTrackingAndRenderingTargets) {
 TEST_F(Haptics, WaveVariablesHoldStiffContactUnderDelay) {
   const fs::path dir = testing::FreshTestDir();
   const auto run = [&](bool passivity, const std::string& name) {
-    io::Scenario scenario = LoadScenario(kScenarios + "haptic_palpation.yaml");
-    scenario.snapshots.times_s.clear();
-    scenario.tissue.stiffness_N_per_m = 2000.0;
-    YAML::Node params = scenario.controllers.at(1).params;
-    params["force_feedback"]["scale"] = 0.5;
-    params["delay_s"] = 0.05;
-    params["passivity"]["enabled"] = passivity;
-    params["passivity"]["method"] = "wave";
-    scenario.controllers.at(1).params = params;
+    const io::Scenario scenario = LoadScenario(
+        kScenarios + "haptic_palpation.yaml",
+        {"snapshots.times_s=[]", "tissue.stiffness_N_per_m=2000",
+         "controllers[1].params.force_feedback.scale=0.5", "controllers[1].params.delay_s=0.05",
+         std::string("controllers[1].params.passivity={method: wave, enabled: ") +
+             (passivity ? "true}" : "false}")});
     const RunSummary summary = RunScenario(scenario, (dir / name).string(), nullptr);
     EXPECT_EQ(summary.status, RunStatus::kOk) << summary.message;
     return summary.json["teleop"];
@@ -207,16 +204,14 @@ TEST_F(Haptics, WaveVariablesHoldStiffContactUnderDelay) {
 
 // The slave's compliance in the twin is the wave's: while the force holds, (F(t - 2T) - F(t))
 // integrates to scale F T / b, T the one-way delay. At T = 2 ms a wave echoed one tick late
-// would make it 1.5 times that.
+// would integrate five ticks for four: 1.25 times that.
 TEST_F(Haptics, TheWaveCompliancePressesBackByTheDelayOverTheImpedance) {
   const fs::path dir = testing::FreshTestDir();
-  io::Scenario scenario = LoadScenario(kScenarios + "haptic_palpation.yaml");
-  scenario.snapshots.times_s.clear();
-  YAML::Node params = scenario.controllers.at(1).params;
-  params["delay_s"] = 0.002;
-  params["force_feedback"]["scale"] = 0.5;
-  params["passivity"]["method"] = "wave";
-  scenario.controllers.at(1).params = params;
+  const io::Scenario scenario =
+      LoadScenario(kScenarios + "haptic_palpation.yaml",
+                   {"snapshots.times_s=[]", "controllers[1].params.delay_s=0.002",
+                    "controllers[1].params.force_feedback.scale=0.5",
+                    "controllers[1].params.passivity={method: wave}"});
   const RunSummary summary = RunScenario(scenario, (dir / "out").string(), nullptr);
   ASSERT_EQ(summary.status, RunStatus::kOk) << summary.message;
   std::ifstream in(dir / "out" / "log.csv");

@@ -16,6 +16,11 @@
 namespace spmtwin::sim {
 namespace {
 
+// The gain of a first-order low-pass of cut-off `hz` sampled every `dt_s` (0 Hz: 1, no filter).
+double LowPassGain(double hz, double dt_s) {
+  return hz > 0.0 ? 1.0 - std::exp(-2.0 * M_PI * hz * dt_s) : 1.0;
+}
+
 // The largest share in [0, 1] of `add` that keeps `existing + share * add` within
 // [-limit, limit] (0 when `existing` is already at or past the limit in that direction).
 double Headroom(double existing, double add, double limit) {
@@ -253,7 +258,7 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
       filtered_ = raw;
       have_filtered_ = true;
     } else {
-      const double a = 1.0 - std::exp(-2.0 * M_PI * options_.command_filter_hz * control_period_s_);
+      const double a = LowPassGain(options_.command_filter_hz, control_period_s_);
       const Eigen::Quaterniond from(filtered_.R_0E), to(raw.R_0E);
       filtered_.R_0E = from.slerp(a, to).normalized().toRotationMatrix();
       filtered_.slider_m += a * (raw.slider_m - filtered_.slider_m);
@@ -332,12 +337,15 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
   if ((now.clutched || now.fkm_hold || fault_) && mapping_.engaged())
     mapping_ = kin::TeleopMapping(options_.mapping);
 
+  // The environment's effort on the instrument now (the readings of the last physics step).
+  const Eigen::Vector4d measured =
+      slave_forces_ != nullptr ? MeasuredEffort(simulated) : Eigen::Vector4d::Zero();
   if (slave_forces_ != nullptr && options_.haptics.wave()) {
-    // The slave's force on the environment through its low-pass: the wave carries it back
-    // and the compliance yields to it.
-    const double hz = options_.haptics.wave_force_filter_hz;
-    const double a = hz > 0.0 ? 1.0 - std::exp(-2.0 * M_PI * hz * control_period_s_) : 1.0;
-    wave_force_ += a * (ForceOnEnvironment(simulated) - wave_force_);
+    // The force the slave puts on the environment, in the channel's units (-scale times the
+    // measured effort), through its low-pass: the wave carries it back and the compliance
+    // yields to it.
+    wave_force_ += LowPassGain(options_.haptics.wave_force_filter_hz, control_period_s_) *
+                   (-options_.haptics.feedback_scale * measured - wave_force_);
     // The matched slave's compliance, integrated at every tick (applied to the mapped target
     // above, from its value at the engage).
     wave_compliance_ +=
@@ -362,7 +370,6 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
   if (slave_forces_ != nullptr) {
     const SlaveForceReadings& f = *slave_forces_;
     const Eigen::Vector3d axis = simulated.R_ST.col(2);  // the instrument, into the patient
-    const Eigen::Vector4d measured = MeasuredEffort(simulated);
     // The slave port books the motion the servos were sent, against the measured effort.
     const Eigen::Vector4d flow = SlaveFlow(previous_pose, now.commanded);
     slave_port_.Account(measured, flow, arrived.in_J, control_period_s_);
@@ -385,23 +392,16 @@ void TeleopController::Update(const ControlTick& tick, ActuatorCommands& command
 
 Eigen::Vector4d TeleopController::SlaveFlow(const kin::SlavePose& from,
                                             const kin::SlavePose& to) const {
-  const Eigen::AngleAxisd turn(to.R_ST * from.R_ST.transpose());
   Eigen::Vector4d flow;
-  flow << turn.angle() * turn.axis() / control_period_s_,
+  flow << kin::RotationVectorBetween(from.R_ST, to.R_ST) / control_period_s_,
       (to.insertion_m - from.insertion_m) / control_period_s_;
   return flow;
-}
-
-Eigen::Vector4d TeleopController::ForceOnEnvironment(const kin::SlavePose& pose) const {
-  return -options_.haptics.feedback_scale * MeasuredEffort(pose);
 }
 
 kin::SlavePose TeleopController::WithCompliance(const kin::SlavePose& target) const {
   const Eigen::Vector4d c = wave_compliance_ - wave_compliance_at_engage_;
   kin::SlavePose pose = target;
-  const double angle = c.head<3>().norm();
-  if (angle > 0.0)
-    pose.R_ST = Eigen::AngleAxisd(angle, c.head<3>() / angle).toRotationMatrix() * target.R_ST;
+  pose.R_ST = kin::RotatedBy(c.head<3>(), target.R_ST);
   pose.insertion_m += c(3);
   return pose;
 }
@@ -427,11 +427,7 @@ kin::SlavePose TeleopController::SlavePassivity(const kin::SlavePose& previous,
   // The motion the controller allows, from the previous command.
   const Eigen::Vector4d& allowed = now.slave_port.value;
   kin::SlavePose pose = target;
-  const Eigen::Vector3d turn = allowed.head<3>() * control_period_s_;
-  const double angle = turn.norm();
-  pose.R_ST = (angle > 0.0 ? Eigen::AngleAxisd(angle, turn / angle).toRotationMatrix()
-                           : Eigen::Matrix3d::Identity()) *
-              previous.R_ST;
+  pose.R_ST = kin::RotatedBy(allowed.head<3>() * control_period_s_, previous.R_ST);
   pose.insertion_m = previous.insertion_m + allowed(3) * control_period_s_;
   return pose;
 }
@@ -464,8 +460,7 @@ void TeleopController::RenderFeedback(const ControlTick& tick, const kin::FkmRes
     // The encoders' counts make the differences noisy; the observer rectifies noise into
     // energy, so it sees the velocity through a 50 Hz low-pass (3 ms of lag).
     constexpr double kVelocityFilterHz = 50.0;
-    const double a = 1.0 - std::exp(-2.0 * M_PI * kVelocityFilterHz * dt);
-    master_velocity_ += a * (raw - master_velocity_);
+    master_velocity_ += LowPassGain(kVelocityFilterHz, dt) * (raw - master_velocity_);
     velocity = master_velocity_;
   }
   previous_base_ = theta;

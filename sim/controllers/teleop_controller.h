@@ -245,9 +245,7 @@ class TeleopController : public Controller {
   // The environment's effort on the instrument from the feedback's source: its moment about
   // the RCM and its force along the instrument axis of `pose`.
   Eigen::Vector4d MeasuredEffort(const kin::SlavePose& pose) const;
-  // Wave variables: the force the slave puts on the environment, in the channel's units
-  // (-scale times the measured effort), and the mapped target moved by the compliance.
-  Eigen::Vector4d ForceOnEnvironment(const kin::SlavePose& pose) const;
+  // Wave variables: the mapped target moved by the slave's compliance since the engage.
   kin::SlavePose WithCompliance(const kin::SlavePose& target) const;
   void RenderFeedback(const ControlTick& tick, const kin::FkmResult& fkm, bool master_clutched,
                       ActuatorCommands& commands, TeleopTick& now);
