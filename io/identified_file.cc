@@ -192,9 +192,14 @@ std::string LegErrorsYaml(const kin::IdentificationResult& r) {
 
 // identified.report: how well the identification is determined (read by no program).
 std::string ReportYaml(const kin::IdentificationResult& r) {
-  std::string y =
-      fmt::format("  report:\n    poses: {}\n    readings: {}\n    rms_weighted_residual: {}\n",
-                  r.poses, r.residuals, r.rms_weighted_residual);
+  std::string y = fmt::format(
+      "  report:\n    poses: {}\n    distinct_poses: {}\n    readings: {}\n"
+      "    rms_weighted_residual: {}\n",
+      r.poses, r.distinct_poses, r.residuals, r.rms_weighted_residual);
+  y += fmt::format(
+      "    data_rank: {}           # parameter directions the data determine (std <= {} rad)\n"
+      "    condition_number: {:.4g}  # of the observable parameters' unit-norm columns\n",
+      r.data_rank, kin::IdentificationOptions{}.max_observable_std_rad, r.condition_number);
   y += "    parameters:        # value and std in rad; unobservable: kept nominal (0), or\n"
        "                       # from_prior: held by the legs' tolerance\n";
   for (const kin::IdentifiedParameter& q : r.parameters) {

@@ -14,30 +14,49 @@
 
 namespace spmtwin::io {
 
+namespace {
+
+const std::vector<std::string> kMonteCarloColumns = {
+    "scenario", "first_seed",   "seeds",       "shards",        "seed",          "method",
+    "status",   "phi_mean_rad", "phi_std_rad", "rms_error_rad", "max_error_rad", "failures"};
+
+void WriteRows(OutputFile& file, const MonteCarloCampaign& campaign,
+               const std::vector<MonteCarloRow>& rows) {
+  CsvWriter csv(&file);
+  for (const MonteCarloRow& r : rows) {
+    csv.Text(campaign.scenario)
+        .Integer(campaign.first_seed)
+        .Integer(campaign.seeds)
+        .Integer(campaign.shards);
+    csv.Integer(r.seed).Text(r.method).Text(r.status).Number(r.phi_mean_rad).Number(r.phi_std_rad);
+    csv.Number(r.rms_error_rad).Number(r.max_error_rad).Number(r.failures);
+    csv.EndRow();
+  }
+  file.Flush();
+}
+
+}  // namespace
+
 MonteCarloCsvWriter::MonteCarloCsvWriter(const std::string& path, MonteCarloCampaign campaign,
                                          bool append)
     : campaign_(std::move(campaign)),
       file_(std::make_unique<OutputFile>(
           path, append ? OutputFile::Mode::kAppend : OutputFile::Mode::kStream)) {
   if (append) return;
-  CsvWriter csv(file_.get());
-  csv.Header({"scenario", "first_seed", "seeds", "shards", "seed", "method", "status",
-              "phi_mean_rad", "phi_std_rad", "rms_error_rad", "max_error_rad", "failures"});
+  CsvWriter(file_.get()).Header(kMonteCarloColumns);
   file_->Flush();
 }
 
 void MonteCarloCsvWriter::AddSeed(const std::vector<MonteCarloRow>& rows) {
-  CsvWriter csv(file_.get());
-  for (const MonteCarloRow& r : rows) {
-    csv.Text(campaign_.scenario)
-        .Integer(campaign_.first_seed)
-        .Integer(campaign_.seeds)
-        .Integer(campaign_.shards);
-    csv.Integer(r.seed).Text(r.method).Text(r.status).Number(r.phi_mean_rad).Number(r.phi_std_rad);
-    csv.Number(r.rms_error_rad).Number(r.max_error_rad).Integer(r.failures);
-    csv.EndRow();
-  }
-  file_->Flush();
+  WriteRows(*file_, campaign_, rows);
+}
+
+void MonteCarloCsvWriter::Rewrite(const std::string& path, const MonteCarloCampaign& campaign,
+                                  const std::vector<MonteCarloRow>& rows) {
+  OutputFile file(path, OutputFile::Mode::kReplace);
+  CsvWriter(&file).Header(kMonteCarloColumns);
+  WriteRows(file, campaign, rows);
+  file.Commit();
 }
 
 void MonteCarloCsvWriter::Commit() { file_->Commit(); }
@@ -90,9 +109,12 @@ MonteCarloRow ReadRow(const CsvReader& csv, const MonteCarloColumns& c,
   r.phi_std_rad = csv.NumberOrNan(c.phi_std);
   r.rms_error_rad = csv.NumberOrNan(c.rms);
   r.max_error_rad = csv.NumberOrNan(c.max);
-  r.failures = static_cast<long>(csv.Integer(c.failures, 0, 1LL << 40));
+  r.failures = csv.NumberOrNan(c.failures);
+  if (!std::isnan(r.failures) && !(r.failures >= 0.0 && r.failures == std::floor(r.failures)))
+    fail(fmt::format("seed {} ({}): failures must be a count", r.seed, r.method));
   if (r.status == "ok" && !(std::isfinite(r.phi_mean_rad) && std::isfinite(r.phi_std_rad) &&
-                            std::isfinite(r.rms_error_rad) && std::isfinite(r.max_error_rad))) {
+                            std::isfinite(r.rms_error_rad) && std::isfinite(r.max_error_rad) &&
+                            std::isfinite(r.failures))) {
     fail(
         fmt::format("seed {} ({}) ended ok but has a figure that is not finite", r.seed, r.method));
   }
@@ -103,6 +125,7 @@ MonteCarloRow ReadRow(const CsvReader& csv, const MonteCarloColumns& c,
 
 MonteCarloTable ReadMonteCarloRows(const std::vector<std::string>& files) {
   MonteCarloTable table;
+  table.files = files;
   std::set<std::pair<std::uint32_t, std::string>> seen;
   std::set<std::string> methods;
   bool first = true;

@@ -5,6 +5,7 @@
 // them); `spmtwin merge` reads the shards and checks that they make one whole campaign.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -28,9 +29,11 @@ struct MonteCarloCampaign {
 struct MonteCarloRow {
   std::uint32_t seed = 0;
   std::string method;
-  std::string status;  // the run's status (ok, diverged, error)
-  double phi_mean_rad = 0.0, phi_std_rad = 0.0, rms_error_rad = 0.0, max_error_rad = 0.0;
-  long failures = 0;
+  std::string status;  // the run's status (ok, diverged, error, io_error)
+  // The run's figures; NaN ("nan" in the file) for a run that did not end ok: a failed run
+  // has no figure, never a 0 that an average would take.
+  double phi_mean_rad = NAN, phi_std_rad = NAN, rms_error_rad = NAN, max_error_rad = NAN;
+  double failures = NAN;  // the forward model's failed ticks
 };
 
 // A shard file being written: the header when the file is new, then each seed's rows,
@@ -41,6 +44,9 @@ class MonteCarloCsvWriter {
   MonteCarloCsvWriter(const std::string& path, MonteCarloCampaign campaign, bool append);
   void AddSeed(const std::vector<MonteCarloRow>& rows);
   void Commit();
+  // Replaces the file, whole, by `rows` (--resume drops the rows of seeds it runs again).
+  static void Rewrite(const std::string& path, const MonteCarloCampaign& campaign,
+                      const std::vector<MonteCarloRow>& rows);
 
  private:
   MonteCarloCampaign campaign_;
@@ -52,6 +58,7 @@ struct MonteCarloTable {
   MonteCarloCampaign campaign;
   std::vector<std::string> methods;  // every method seen, sorted
   std::vector<MonteCarloRow> rows;   // sorted by seed, then method
+  std::vector<std::string> files;    // the shard files read, as given
 };
 
 // Reads shard files. Throws InputError naming the file and line for a malformed file, rows

@@ -42,9 +42,11 @@ int Lock(const fs::path& path) {
       const std::string pid = std::to_string(getpid()) + "\n";
       if (ftruncate(fd, 0) != 0 ||
           write(fd, pid.data(), pid.size()) != static_cast<ssize_t>(pid.size())) {
+        const int error = errno;
+        unlink(path.c_str());  // ours (locked): no empty lock file left behind
         close(fd);
         throw OutputError(path.string(),
-                          std::string("cannot write the lock file: ") + std::strerror(errno));
+                          std::string("cannot write the lock file: ") + std::strerror(error));
       }
       return fd;
     }

@@ -122,6 +122,18 @@ std::string RequireExistingFile(YamlMap& map, const std::string& key,
   return path;
 }
 
+std::vector<std::pair<std::string, std::string>> InputFilesOf(const Scenario& scenario) {
+  std::vector<std::pair<std::string, std::string>> files = {{"scenario", scenario.source}};
+  if (!scenario.model_path.empty()) files.emplace_back("model", scenario.model_path);
+  if (!scenario.geometry_path.empty()) files.emplace_back("geometry", scenario.geometry_path);
+  if (!scenario.device.as_built_path.empty())
+    files.emplace_back("as_built", scenario.device.as_built_path);
+  if (!scenario.hand_file.empty()) files.emplace_back("hand", scenario.hand_file);
+  for (const ControllerSpec& c : scenario.controllers)
+    if (c.is_plugin) files.emplace_back("plugin", c.path);
+  return files;
+}
+
 Scenario LoadScenarioFile(const std::string& path) {
   return LoadScenarioYaml(LoadYamlFile(path), path);
 }

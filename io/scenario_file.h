@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -105,6 +106,7 @@ struct Scenario {
   kin::MasterGeometry geometry = kin::MasterGeometry::Default();
   kin::HandTrajectory hand{{{0.0, Eigen::Quaterniond::Identity()}}};
   std::string hand_description;
+  std::string hand_file;  // a recorded hand's CSV ("" otherwise)
   RandomHandSpec random_hand;
   kin::ScalarProfile hand_slider_m;     // the grip along Z_E (m): the insertion channel
   kin::ScalarProfile hand_trigger_rad;  // the trigger (rad): the grasp channel
@@ -129,6 +131,11 @@ struct Scenario {
   // KEY=VALUE settings applied on top of the file (`spmtwin run --set`), as given.
   std::vector<std::string> settings;
 };
+
+// Every file the scenario reads, as (role, path): the scenario itself, the model or the
+// as-built file, the geometry, the recorded hand, the plugins. summary.json's provenance
+// digests each, so that two runs with equal provenance read the same bytes.
+std::vector<std::pair<std::string, std::string>> InputFilesOf(const Scenario& scenario);
 
 // Reads and checks a scenario file. Input paths inside it are relative to the file's
 // folder. Throws InputError naming file, line and key for an unknown key, a wrong type, a

@@ -72,7 +72,8 @@ kin::HandTrajectory LoadWaypoints(YamlMap& hand, std::string& description) {
 }
 
 kin::HandTrajectory LoadHand(YamlMap& hand, double duration_s, const std::string& scenario_path,
-                             std::string& description, RandomHandSpec& random) {
+                             std::string& description, RandomHandSpec& random,
+                             std::string& file_read) {
   const std::string kind = hand.String("kind");
   if (kind == "random") return LoadRandomHand(hand, duration_s, description, random);
   if (kind == "waypoints") return LoadWaypoints(hand, description);
@@ -80,6 +81,7 @@ kin::HandTrajectory LoadHand(YamlMap& hand, double duration_s, const std::string
     const std::string file = RequireExistingFile(hand, "file", scenario_path);
     hand.Finish();
     description = "samples from " + file;
+    file_read = file;
     return LoadHandTrajectoryCsv(file);
   }
   hand.Fail("kind", fmt::format("unknown hand kind '{}' (random, waypoints or csv)", kind));
@@ -131,7 +133,8 @@ void LoadHandSection(YamlMap& hand, const std::string& scenario_path, Scenario& 
   s.hand_trigger_rad = LoadProfile(hand, "trigger_rad");
   if (hand.Has("release_s"))
     s.hand_release_s = hand.Number("release_s", kin::Range::Closed(0.0, s.duration_s), "s");
-  s.hand = LoadHand(hand, s.duration_s, scenario_path, s.hand_description, s.random_hand);
+  s.hand = LoadHand(hand, s.duration_s, scenario_path, s.hand_description, s.random_hand,
+                    s.hand_file);
 }
 
 }  // namespace spmtwin::io

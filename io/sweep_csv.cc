@@ -29,10 +29,21 @@ SweepCsvWriter::SweepCsvWriter(const std::string& path, SweepCampaign campaign, 
   file_->Flush();
 }
 
-void SweepCsvWriter::AddRun(const SweepRunResult& run) {
-  CsvWriter csv(file_.get());
+void SweepCsvWriter::AddRun(const SweepRunResult& run) { WriteRun(*file_, campaign_, run); }
+
+void SweepCsvWriter::Rewrite(const std::string& path, const SweepCampaign& campaign,
+                             const std::vector<SweepRunResult>& runs) {
+  OutputFile file(path, OutputFile::Mode::kReplace);
+  CsvWriter(&file).Header(kColumns);
+  for (const SweepRunResult& run : runs) WriteRun(file, campaign, run);
+  file.Commit();
+}
+
+void SweepCsvWriter::WriteRun(OutputFile& file, const SweepCampaign& campaign,
+                              const SweepRunResult& run) {
+  CsvWriter csv(&file);
   const auto row = [&](const std::string& name) -> CsvWriter& {
-    csv.Text(campaign_.id).Text(campaign_.name).Integer(campaign_.runs).Integer(campaign_.shards);
+    csv.Text(campaign.id).Text(campaign.name).Integer(campaign.runs).Integer(campaign.shards);
     csv.Integer(run.run).Integer(static_cast<long long>(run.point)).Integer(run.seed).Text(name);
     return csv;
   };
@@ -50,7 +61,7 @@ void SweepCsvWriter::AddRun(const SweepRunResult& run) {
   csv.EndRow();
   row("status").Text(run.status);
   csv.EndRow();
-  file_->Flush();
+  file.Flush();
 }
 
 void SweepCsvWriter::Commit() { file_->Commit(); }
@@ -102,6 +113,7 @@ void AddRunRow(const CsvReader& csv, const std::vector<int>& c, const std::strin
 
 SweepTable ReadSweepRows(const std::vector<std::string>& files) {
   SweepTable table;
+  table.files = files;
   bool first = true;
   std::map<long, SweepRunResult> done;
   std::map<long, std::string> done_where;

@@ -44,8 +44,12 @@ class SweepCsvWriter {
   SweepCsvWriter(const std::string& path, SweepCampaign campaign, bool append);
   void AddRun(const SweepRunResult& run);
   void Commit();
+  // Replaces the file, whole, by `runs` (--resume drops the blocks of runs it runs again).
+  static void Rewrite(const std::string& path, const SweepCampaign& campaign,
+                      const std::vector<SweepRunResult>& runs);
 
  private:
+  static void WriteRun(OutputFile& file, const SweepCampaign& campaign, const SweepRunResult& run);
   SweepCampaign campaign_;
   std::unique_ptr<OutputFile> file_;
 };
@@ -53,6 +57,7 @@ class SweepCsvWriter {
 struct SweepTable {
   SweepCampaign campaign;
   std::vector<SweepRunResult> runs;  // sorted by run index
+  std::vector<std::string> files;    // the shard files read, as given
 };
 
 // Reads shard files: the finished runs (blocks cut short are dropped). Throws InputError

@@ -19,6 +19,9 @@ void MasterSensorStage::Summarize(SummaryWriter& summary) const {
     summary.BeginObject("calibration_identification");
     summary.Text("procedure", procedure_);
     summary.Integer("poses", r.poses);
+    summary.Integer("distinct_poses", r.distinct_poses);
+    summary.Integer("data_rank", r.data_rank);
+    summary.Number("condition_number", r.condition_number);
     summary.Number("rms_weighted_residual", r.rms_weighted_residual);
     summary.BeginObject("parameters");
     for (const kin::IdentifiedParameter& p : r.parameters) {

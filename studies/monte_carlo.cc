@@ -13,6 +13,7 @@
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "io/input_error.h"
@@ -61,13 +62,14 @@ std::vector<io::MonteCarloRow> RowsOf(std::uint32_t seed, const sim::RunSummary&
   for (kin::FkmMethod method : methods) {
     io::MonteCarloRow row{seed, std::string(kin::MethodName(method)),
                           std::string(sim::ToString(summary.status))};
+    // A run that did not end ok has no figures (NaN), not the partial ones of its summary.
     for (const sim::MethodFigures& m : figures) {
-      if (m.method != row.method) continue;
+      if (m.method != row.method || summary.status != sim::RunStatus::kOk) continue;
       row.phi_mean_rad = m.phi_error_mean_rad;
       row.phi_std_rad = m.phi_error_std_rad;
       row.rms_error_rad = m.rms_error_rad;
       row.max_error_rad = m.max_error_rad;
-      row.failures = m.failures;
+      row.failures = static_cast<double>(m.failures);
     }
     rows.push_back(row);
   }
@@ -105,6 +107,10 @@ class ShardRun {
     std::error_code no_file;
     const bool resuming = plan_.resume && fs::is_regular_file(file_, no_file);
     if (resuming) LoadFinished();
+    if (retried_ > 0 && progress_ != nullptr)
+      fmt::print(progress_,
+                 "spmtwin montecarlo: --resume: {} seed(s) that failed before run again\n",
+                 retried_);
     for (int i = 0; i < plan_.seeds; ++i) {
       const std::uint32_t seed = plan_.first_seed + static_cast<std::uint32_t>(i);
       if (i % plan_.shards == plan_.shard && !done_.count(seed)) seeds_.push_back(seed);
@@ -141,11 +147,18 @@ class ShardRun {
                       file_, previous.campaign.scenario, previous.campaign.seeds,
                       previous.campaign.first_seed, previous.campaign.shards));
     }
-    rows_ = previous.rows;
-    std::map<std::uint32_t, std::size_t> per_seed;
-    for (const io::MonteCarloRow& r : rows_) ++per_seed[r.seed];
-    for (const auto& [seed, count] : per_seed) {
+    // A seed is done when each method has its row and the run ended ok; a failed seed's rows
+    // are dropped from the file and the seed runs again.
+    std::map<std::uint32_t, std::size_t> ok_per_seed;
+    for (const io::MonteCarloRow& r : previous.rows) ok_per_seed[r.seed] += r.status == "ok";
+    for (const auto& [seed, count] : ok_per_seed) {
       if (count == methods_.size()) done_.insert(seed);
+    }
+    for (const io::MonteCarloRow& r : previous.rows)
+      if (done_.count(r.seed)) rows_.push_back(r);
+    if (rows_.size() != previous.rows.size()) {
+      io::MonteCarloCsvWriter::Rewrite(file_, campaign_, rows_);
+      retried_ = ok_per_seed.size() - done_.size();
     }
   }
 
@@ -161,6 +174,9 @@ class ShardRun {
         summary = sim::RunScenario(
             seeded, (fs::path(output_dir_) / fmt::format("seed_{}", seeds_[k])).string(), nullptr,
             options);
+      } catch (const io::OutputError& error) {  // its folder or files: a full disk
+        summary.status = sim::RunStatus::kIoError;
+        summary.message = error.what();
       } catch (const std::exception& error) {
         summary.status = sim::RunStatus::kError;
         summary.message = error.what();
@@ -211,6 +227,7 @@ class ShardRun {
   std::mutex mutex_;  // guards what follows
   std::vector<io::MonteCarloRow> rows_;
   std::size_t finished_ = 0;
+  std::size_t retried_ = 0;  // --resume: failed seeds of the previous run, run again
   bool interrupted_ = false;
   std::exception_ptr write_error_;
   const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
@@ -222,7 +239,8 @@ std::vector<io::MonteCarloRow> RunMonteCarlo(const io::Scenario& scenario,
                                              const MonteCarloPlan& plan,
                                              const std::string& output_dir, std::FILE* progress) {
   sim::ModelCache models;
-  sim::CheckTwinBuilds(scenario, &models);  // what only the twin checks, before any file
+  // What only the twin checks, before any file; no plugin loaded (each seed's run loads it).
+  sim::CheckTwinBuilds(scenario, &models, sim::Plugins::kCheckFilesOnly);
   ShardRun shard(scenario, plan, output_dir, progress, models);  // touches no file either
   const io::OutputFolder folder(
       output_dir,
@@ -285,6 +303,11 @@ std::string MergeMonteCarlo(const io::MonteCarloTable& table) {
     m["phi_std_rad"].push_back(r.phi_std_rad);
     m["rms_error_rad"].push_back(r.rms_error_rad);
     m["max_error_rad"].push_back(r.max_error_rad);
+  }
+  if (values.empty()) {
+    throw io::InputError(fmt::format(
+        "merge: {}: no run of the campaign of scenario '{}' ended ok ({} seeds): nothing to merge",
+        fmt::join(table.files, ", "), table.campaign.scenario, seeds.size()));
   }
   nlohmann::ordered_json j;
   j["scenario"] = table.campaign.scenario;

@@ -12,6 +12,7 @@
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "io/cpu_time.h"
@@ -105,7 +106,8 @@ class SweepShard {
     }
     for (std::size_t p : points) {
       try {
-        sim::CheckTwinBuilds(sim::WithSeed(scenarios_[p], sweep_.first_seed), &models_);
+        sim::CheckTwinBuilds(sim::WithSeed(scenarios_[p], sweep_.first_seed), &models_,
+                             sim::Plugins::kCheckFilesOnly);  // no plugin's code runs here
       } catch (const io::InputError& error) {
         throw io::InputError(
             fmt::format("{}: point {}: the twin refuses it: {}", sweep_.source, p, error.what()));
@@ -127,7 +129,20 @@ class SweepShard {
             "{}: --resume: the file holds another sweep (id {}, {} runs, {} shards)", file_,
             previous.campaign.id, previous.campaign.runs, previous.campaign.shards));
       }
-      for (const io::SweepRunResult& r : previous.runs) done.insert(r.run);
+      // A failed run's block is dropped from the file and the run runs again.
+      std::vector<io::SweepRunResult> kept;
+      for (const io::SweepRunResult& r : previous.runs) {
+        if (r.status != "ok") continue;
+        done.insert(r.run);
+        statuses_[r.run] = r.status;
+        kept.push_back(r);
+      }
+      if (kept.size() != previous.runs.size()) {
+        io::SweepCsvWriter::Rewrite(file_, campaign_, kept);
+        if (progress_ != nullptr)
+          fmt::print(progress_, "spmtwin sweep: --resume: {} run(s) that failed before run again\n",
+                     previous.runs.size() - kept.size());
+      }
     }
     for (std::size_t r = 0; r < all_runs_.size(); ++r) {
       if (static_cast<int>(r % static_cast<std::size_t>(plan_.shards)) == plan_.shard &&
@@ -149,6 +164,7 @@ class SweepShard {
     cost.runs = static_cast<long>(finished_);
     cost.cpu_s = cpu_s_;
     cost.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    cost.statuses = statuses_;
     return cost;
   }
 
@@ -168,6 +184,9 @@ class SweepShard {
                                       .models = &models_};
         summary = sim::RunScenario(seeded, (fs::path(output_dir_) / ("run_" + run.id)).string(),
                                    nullptr, options);
+      } catch (const io::OutputError& error) {  // its folder or files: a full disk
+        summary.status = sim::RunStatus::kIoError;
+        summary.message = error.what();
       } catch (const std::exception& error) {
         summary.status = sim::RunStatus::kError;
         summary.message = error.what();
@@ -179,7 +198,8 @@ class SweepShard {
       result.status = std::string(sim::ToString(summary.status));
       for (std::size_t i = 0; i < sweep_.keys.size(); ++i)
         result.keys.emplace_back(sweep_.keys[i], sweep_.points[run.point].text[i]);
-      Flatten(summary.json, "", result.figures);
+      // A run that did not end ok has no figures, not its summary's partial ones.
+      if (summary.status == sim::RunStatus::kOk) Flatten(summary.json, "", result.figures);
       result.cpu_s = io::ThreadCpuSeconds() - cpu_start;
       Finish(run, result, summary);
     }
@@ -199,6 +219,7 @@ class SweepShard {
       write_failed_ = true;
       return;
     }
+    statuses_[result.run] = result.status;
     ++finished_;
     cpu_s_ += result.cpu_s;
     if (progress_ == nullptr) return;
@@ -228,6 +249,7 @@ class SweepShard {
   std::set<std::string> run_folders_;
   std::vector<long> todo_;
   std::size_t resumed_ = 0;
+  std::map<long, std::string> statuses_;  // every run of the shard, resumed or run here
   std::unique_ptr<io::SweepCsvWriter> writer_;
   std::atomic<std::size_t> next_{0};
   std::atomic<bool> write_failed_{false};
@@ -397,12 +419,20 @@ MergedSweep MergeSweep(const io::SweepTable& table) {
       "95 % interval of the mean over the point's seeds: mean +- t(0.975, n - 1) std / sqrt(n)";
   j["points"] = nlohmann::ordered_json::array();
   std::string csv_text = CsvHeader(keys, names);
+  long not_ok = 0;
   for (const auto& [point, runs] : by_point) {
     MergedPoint merged = MergePoint(point, runs, names);
+    not_ok += merged.json["runs_not_ok"].get<long>();
     j["points"].push_back(std::move(merged.json));
     csv_text += merged.csv_row + "\n";
   }
-  return {j.dump(1) + "\n", csv_text};
+  if (not_ok == c.runs) {
+    throw io::InputError(
+        fmt::format("merge: {}: no run of the sweep '{}' ended ok ({} runs): nothing to merge",
+                    fmt::join(table.files, ", "), c.name, c.runs));
+  }
+  j["runs_not_ok"] = not_ok;
+  return {j.dump(1) + "\n", csv_text, not_ok};
 }
 
 }  // namespace spmtwin::studies

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdio>
+#include <map>
 #include <string>
 
 #include "io/sweep_csv.h"
@@ -26,7 +27,9 @@ struct SweepPlan {
 
 // What a shard's run cost: for the "<2x the sum of CPU time / cores" target.
 struct SweepCost {
-  long runs = 0;        // run here (not resumed)
+  long runs = 0;  // run here (not resumed)
+  // Every run of this shard (resumed ones too) and how it ended: ok, diverged, error, io_error.
+  std::map<long, std::string> statuses;
   double wall_s = 0.0;  // the whole shard, checks included
   double cpu_s = 0.0;   // the sum of the runs' own CPU time
 };
@@ -49,6 +52,7 @@ SweepCost RunSweep(const io::SweepSpec& sweep, const SweepPlan& plan, const std:
 // and their shards when the table is not the whole sweep.
 struct MergedSweep {
   std::string json, csv;
+  long runs_not_ok = 0;  // left out of every figure
 };
 MergedSweep MergeSweep(const io::SweepTable& table);
 

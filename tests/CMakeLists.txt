@@ -98,6 +98,9 @@ set_tests_properties(paper_table2_reproduction PROPERTIES TIMEOUT 600)
 # unsharded one, bit for bit.
 add_test(NAME slurm_one_node COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_one_node.sh $<TARGET_FILE:spmtwin>)
 set_tests_properties(slurm_one_node PROPERTIES TIMEOUT 420 RUN_SERIAL TRUE)
+add_test(NAME slurm_without_cgroups
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_without_cgroups.sh $<TARGET_FILE:spmtwin>)
+set_tests_properties(slurm_without_cgroups PROPERTIES TIMEOUT 420 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 add_test(NAME gnu_parallel COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gnu_parallel.sh $<TARGET_FILE:spmtwin>)
 set_tests_properties(gnu_parallel PROPERTIES TIMEOUT 300)
 
@@ -109,7 +112,7 @@ add_test(NAME example_plugin_build
                  -DBINARY=${SPMTWIN_EXAMPLE_PLUGIN_DIR} -DSPMTWIN_SOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/build_project.cmake)
 set_tests_properties(example_plugin_build PROPERTIES FIXTURES_SETUP example_plugin TIMEOUT 300)
-foreach(mode NO_SYMBOL WRONG_ABI THROWS_AT_BUILD THROWS_AT_TICK)
+foreach(mode NO_SYMBOL WRONG_ABI THROWS_AT_BUILD THROWS_AT_TICK MARKS_ITS_LOADING)
   string(TOLOWER ${mode} name)
   add_library(test_plugin_${name} MODULE plugins/test_plugin.cc)
   target_compile_definitions(test_plugin_${name} PRIVATE TEST_PLUGIN_MODE=MODE_${mode})

@@ -10,6 +10,7 @@ and peak memory (MB). Exit code 1 and one line per case that did not hold.
 """
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -66,6 +67,27 @@ def video_scenario(path):
         f.write(scenario_text("video: {fps: 20, size: [64, 48]}\n"))
 
 
+def plugin_scenario(plugin_file):
+    def write(path):
+        with open(path, "w") as f:
+            f.write(scenario_text(f"controllers:\n  - plugin: {plugin_file}\n"))
+    return write
+
+
+def plugin_sweep(path):
+    scenario = os.path.join(os.path.dirname(path), "text_plugin.yaml")
+    plugin_scenario(os.path.join(DATA, "shadow_like.csv"))(scenario)
+    with open(path, "w") as f:
+        f.write(f"name: plugin_check\nscenario: {scenario}\nseeds: 1\n"
+                "grid:\n  duration_s: [0.1]\n")
+
+
+def copy_of(source):
+    def write(path):
+        shutil.copyfile(source, path)
+    return write
+
+
 GENERATORS = {
     "big_yaml": ("big.yaml", big_yaml),
     "wide_csv": ("wide.csv", wide_csv(20000)),
@@ -75,6 +97,9 @@ GENERATORS = {
     "urandom_hand": ("urandom_hand.yaml", hand_scenario("/dev/urandom")),
     "bomb_sweep": ("bomb_sweep.yaml", bomb_sweep),
     "video_scenario": ("video.yaml", video_scenario),
+    "text_plugin": ("text_plugin.yaml", plugin_scenario(os.path.join(DATA, "shadow_like.csv"))),
+    "text_plugin_sweep": ("text_plugin_sweep.yaml", plugin_sweep),
+    "fkm_input_copy": ("fkm_input.csv", copy_of(os.path.join(DATA, "fkm_nan_reading.csv"))),
 }
 
 

@@ -308,7 +308,7 @@ TEST(Identification, BadDataIsRefusedWithAMessage) {
   const IdentificationOptions options{.parameters = kOffsets, .reading_std_rad = FiveSensors()};
   IdentificationResult r = Identify(Nominal(), data, options);
   EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
-  EXPECT_NE(r.message.find("more poses are needed"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("more distinct poses are needed"), std::string::npos) << r.message;
   data = Simulate(device, SomeOffsets(), 20, 4, 0.0);
   data.readings[6].leg_B.theta2 = NAN;
   r = Identify(Nominal(), data, options);
@@ -330,6 +330,102 @@ TEST(Identification, BadDataIsRefusedWithAMessage) {
     EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
     EXPECT_NE(r.message.find("tolerance must be a finite angle"), std::string::npos) << r.message;
   }
+}
+
+// Observability from the data's own Jacobian: a repeated pose, too few distinct poses, or
+// poses too close together to tell the parameters apart are refused or flagged, never
+// written as numbers; whatever is written is finite, each std <= the bound, each correlation
+// in [-1, 1].
+void ExpectOnlyDeterminedNumbers(const IdentificationResult& r) {
+  const double bound = IdentificationOptions{}.max_observable_std_rad;
+  for (const IdentifiedParameter& p : r.parameters) {
+    if (!p.observable) continue;
+    EXPECT_TRUE(std::isfinite(p.value)) << p.name;
+    EXPECT_TRUE(std::isfinite(p.std) && p.std > 0.0) << p.name << " std " << p.std;
+    EXPECT_LE(p.std, bound) << p.name;
+  }
+  EXPECT_TRUE(r.correlation.allFinite());
+  EXPECT_LE(r.correlation.cwiseAbs().maxCoeff(), 1.0);
+}
+
+TEST(IdentificationObservability, OnePoseRepeatedIsRefusedAsOneDistinctPose) {
+  const AsBuiltDevice device = AsBuiltDevice::Nominal(Nominal());
+  const BenchData one = Simulate(device, SomeOffsets(), 1, 5, 0.0);
+  for (double noise : {0.0, 1.0}) {  // exact copies, then 30 noisy readings of one pose
+    BenchData data;
+    std::mt19937_64 rng(9);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    for (int i = 0; i < 30; ++i) {
+      MasterJointArray q = ToArray(one.readings[0]);
+      for (std::size_t j = 0; j < kMasterJointCount; ++j)
+        q[j] += noise * FiveSensors()[j] * normal(rng);
+      data.readings.push_back(FromArray(q));
+    }
+    const IdentificationOptions options{.parameters = kOffsets, .reading_std_rad = FiveSensors()};
+    EXPECT_EQ(DistinctPoseCount(data, options), 1) << "noise " << noise;
+    const IdentificationResult r = Identify(Nominal(), data, options);
+    EXPECT_EQ(r.status, SolveStatus::kInvalidInput) << "noise " << noise;
+    EXPECT_NE(r.message.find("30 poses, 1 of them distinct"), std::string::npos) << r.message;
+    EXPECT_TRUE(r.parameters.empty());
+  }
+}
+
+TEST(IdentificationObservability, ThreePosesVisitedTenTimesCountAsThree) {
+  const AsBuiltDevice device = AsBuiltDevice::Nominal(Nominal());
+  const BenchData three = Simulate(device, SomeOffsets(), 3, 6, 0.0);
+  BenchData data;
+  for (int visit = 0; visit < 10; ++visit)
+    for (const MasterJointAngles& q : three.readings) data.readings.push_back(q);
+  std::vector<std::string> asked = kOffsets;
+  asked.insert(asked.end(), {"B.alpha", "C.beta"});  // 9 + 7 unknowns > 15 readings
+  const IdentificationResult r =
+      Identify(Nominal(), data, {.parameters = asked, .reading_std_rad = FiveSensors()});
+  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("3 of them distinct"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("15 readings for 16 unknowns"), std::string::npos) << r.message;
+}
+
+TEST(IdentificationObservability, PosesTooCloseTogetherFlagWhatTheyCannotSee) {
+  const AsBuiltDevice device = AsBuiltDevice::Nominal(Nominal());
+  const Eigen::Matrix3d centre = SampleWorkspace(1, 7)[0];
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  BenchData data;
+  for (int i = 0; i < 40; ++i) {  // 40 distinct poses within ~0.02 rad of one another
+    const Eigen::Vector3d e(normal(rng), normal(rng), normal(rng));
+    MasterJointArray q =
+        ToArray(*DeviceReadings(device, SomeOffsets(), RotatedBy(0.01 * e, centre)));
+    for (std::size_t j = 0; j < kMasterJointCount; ++j) q[j] += FiveSensors()[j] * normal(rng);
+    data.readings.push_back(FromArray(q));
+  }
+  std::vector<std::string> asked = kOffsets;
+  asked.insert(asked.end(), {"B.alpha", "B.beta", "C.alpha", "C.beta"});
+  const IdentificationOptions options{.parameters = asked, .reading_std_rad = FiveSensors()};
+  EXPECT_GT(DistinctPoseCount(data, options), 30);
+  const IdentificationResult r = Identify(Nominal(), data, options);
+  ASSERT_EQ(r.status, SolveStatus::kOk) << r.message;
+  const auto seen = std::count_if(r.parameters.begin(), r.parameters.end(),
+                                  [](const IdentifiedParameter& p) { return p.observable; });
+  EXPECT_LT(seen, static_cast<long>(asked.size()));  // some flagged unobservable
+  EXPECT_LT(r.data_rank, static_cast<int>(asked.size()));
+  ExpectOnlyDeterminedNumbers(r);
+  RecordProperty("observable", static_cast<int>(seen));
+  RecordProperty("data_rank", r.data_rank);
+  RecordProperty("condition_number", testing::Scientific(r.condition_number));
+}
+
+TEST(IdentificationObservability, WellSpreadPosesDetermineEveryOffset) {
+  const AsBuiltDevice device = AsBuiltDevice::Nominal(Nominal());
+  const BenchData data = Simulate(device, SomeOffsets(), 40, 1, 1.0);
+  const IdentificationResult r =
+      Identify(Nominal(), data, {.parameters = kOffsets, .reading_std_rad = FiveSensors()});
+  ASSERT_EQ(r.status, SolveStatus::kOk) << r.message;
+  EXPECT_EQ(r.distinct_poses, 40);
+  EXPECT_EQ(r.data_rank, 5);
+  EXPECT_TRUE(std::isfinite(r.condition_number));
+  EXPECT_GE(r.condition_number, 1.0);
+  for (const IdentifiedParameter& p : r.parameters) EXPECT_TRUE(p.observable) << p.name;
+  ExpectOnlyDeterminedNumbers(r);
 }
 
 }  // namespace

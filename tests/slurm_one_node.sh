@@ -29,7 +29,7 @@ trap cleanup EXIT
 trap 'exit 130' INT TERM
 
 # No cluster answers: refused, and nothing created.
-if SLURM_CONF=$work/no_such_slurm.conf SPMTWIN=$spmtwin "$src/scripts/slurm/submit_sweep.sh" \
+if SLURM_CONF=$work/no_such_slurm.conf SPMTWIN_SINFO_TIMEOUT_S=10 SPMTWIN=$spmtwin "$src/scripts/slurm/submit_sweep.sh" \
   "$sweep" "$work/never" 1 2> "$work/no_cluster.log"; then
   fail "submit_sweep.sh without a cluster exited 0"
 fi

@@ -6,7 +6,9 @@
 #pragma once
 
 #include <exception>
+#include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iostream>
 #include <string>
 
@@ -40,6 +42,24 @@ class InputStream {
   std::ifstream file_;
   std::string name_;
 };
+
+// Refuses an output path that names one of the run's input files (the same file, through
+// any path or link): writing it would replace the data being read. "" and "-" are the
+// standard streams.
+inline void RefuseOutputOverInputs(const std::string& out,
+                                   std::initializer_list<std::string> inputs) {
+  if (out.empty() || out == "-") return;
+  for (const std::string& in : inputs) {
+    if (in.empty() || in == "-") continue;
+    std::error_code error;
+    if (std::filesystem::equivalent(out, in, error)) {
+      throw io::InputError(fmt::format(
+          "--out {}: that is an input of this run ({}): writing it would replace what is read; "
+          "give another output path",
+          out, in));
+    }
+  }
+}
 
 // Runs `body` writing into `out`, then commits it; when the body fails, what it wrote is
 // kept as <out>.partial (the error goes on up).

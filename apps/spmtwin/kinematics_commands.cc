@@ -50,6 +50,7 @@ void WritePose(io::CsvWriter& csv, SolveStatus status, const Eigen::Matrix3d& R_
 }
 
 int RunFkm(const FkmCommandOptions& options) {
+  RefuseOutputOverInputs(options.out, {options.in, options.geometry});
   const kin::MasterGeometry geometry = io::MasterGeometryOrDefault(options.geometry);
   // An identified geometry's zero offsets and harmonics come off the readings.
   const io::IdentifiedCalibration identified =
@@ -123,15 +124,21 @@ struct CalibrateCommandOptions {
   double leg_tolerance_deg = 0.0;
 };
 
-// `spmtwin calibrate`: bench readings (the fkm input's columns; qw,qx,qy,qz per row for a
-// jig) -> an identified-geometry YAML.
-int RunCalibrate(const CalibrateCommandOptions& options) {
-  const kin::MasterGeometry geometry = io::MasterGeometryOrDefault(options.geometry);
-  InputStream input(options.in);
+// The bench file of `spmtwin calibrate`: the sensed joints' columns (their std the realistic
+// sensors'), and per row the readings (and the jig's pose when qw, qx, qy, qz are there).
+struct BenchFile {
+  kin::BenchData data;
+  kin::MasterJointArray reading_std_rad{};
+  std::vector<std::size_t> sensed;  // joint indices, in MasterJoint order
+  std::vector<int> lines;           // each pose's line in the file
+  bool jig = false;
+};
+
+BenchFile ReadBenchFile(InputStream& input, double jig_std_deg) {
   io::CsvReader reader(input.stream(), input.name());
+  BenchFile bench;
   // The sensed joints: the columns present (leg A's passive joints are never used).
   const kin::MasterJointArray realistic_std_rad = kin::RealisticReadingStds();
-  kin::IdentificationOptions id;
   std::vector<std::pair<std::size_t, int>> columns;
   for (kin::MasterJoint joint :
        {kin::MasterJoint::k1A, kin::MasterJoint::k1B, kin::MasterJoint::k2B, kin::MasterJoint::k3B,
@@ -140,59 +147,51 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
     const int column = reader.Column(kin::kMasterJointColumns[j]);
     if (column < 0) continue;
     columns.emplace_back(j, column);
-    id.reading_std_rad[j] = realistic_std_rad[j];
+    bench.sensed.push_back(j);
+    bench.reading_std_rad[j] = realistic_std_rad[j];
   }
   for (const char* needed : {"t1B", "t2B", "t3B"}) reader.RequireColumn(needed);
   const int qw = reader.Column("qw"), qx = reader.Column("qx"), qy = reader.Column("qy"),
             qz = reader.Column("qz");
-  const bool jig = qw >= 0 && qx >= 0 && qy >= 0 && qz >= 0;
-  if (jig && !(options.jig_std_deg > 0.0)) {
+  bench.jig = qw >= 0 && qx >= 0 && qy >= 0 && qz >= 0;
+  if (bench.jig && !(jig_std_deg > 0.0)) {
     throw io::InputError(input.name() +
                          ": the file has jig poses (qw, qx, qy, qz): give the "
                          "jig's accuracy with --jig-std-deg");
   }
-  if (!jig && options.jig_std_deg > 0.0)
+  if (!bench.jig && jig_std_deg > 0.0)
     throw io::InputError(input.name() + ": --jig-std-deg needs jig poses (columns qw, qx, qy, qz)");
-  kin::BenchData data;
-  data.jig_std_rad = options.jig_std_deg * kin::kDegToRad;
-  std::vector<int> lines;
+  bench.data.jig_std_rad = jig_std_deg * kin::kDegToRad;
   while (reader.Next()) {
     kin::MasterJointArray q{};
     for (const auto& [j, column] : columns) q[j] = reader.Number(column);
-    data.readings.push_back(kin::FromArray(q));
-    lines.push_back(reader.line());
-    if (jig) {
-      const Eigen::Quaterniond quat(reader.Number(qw), reader.Number(qx), reader.Number(qy),
-                                    reader.Number(qz));
-      if (!std::isfinite(quat.norm()) || std::abs(quat.norm() - 1.0) > 1e-3) {
-        throw io::InputError(fmt::format("{}:{}: qw, qx, qy, qz is not a unit quaternion",
-                                         input.name(), reader.line()));
-      }
-      data.jig_poses.push_back(quat.normalized().toRotationMatrix());
+    bench.data.readings.push_back(kin::FromArray(q));
+    bench.lines.push_back(reader.line());
+    if (!bench.jig) continue;
+    const Eigen::Quaterniond quat(reader.Number(qw), reader.Number(qx), reader.Number(qy),
+                                  reader.Number(qz));
+    if (!std::isfinite(quat.norm()) || std::abs(quat.norm() - 1.0) > 1e-3) {
+      throw io::InputError(fmt::format("{}:{}: qw, qx, qy, qz is not a unit quaternion",
+                                       input.name(), reader.line()));
     }
+    bench.data.jig_poses.push_back(quat.normalized().toRotationMatrix());
   }
-  // The parameters: those asked, else every sensed joint's zero offset.
-  if (options.parameters.empty()) {
-    for (const auto& [j, column] : columns)
-      id.parameters.push_back(std::string("offset_") + kin::kMasterJointColumns[j]);
-  } else {
-    std::stringstream names(options.parameters);
-    for (std::string name; std::getline(names, name, ',');) id.parameters.push_back(name);
+  return bench;
+}
+
+// An identification's failure as the file's error: "pose i" of the data is a line of the file.
+[[noreturn]] void ThrowIdentificationFailure(const std::string& file, const BenchFile& bench,
+                                             std::string message) {
+  if (message.find("pose ") == 0) {
+    const int pose = std::atoi(message.c_str() + 5);
+    if (pose >= 1 && pose <= static_cast<int>(bench.lines.size()))
+      message = fmt::format("line {}{}", bench.lines[static_cast<std::size_t>(pose - 1)],
+                            message.substr(message.find(':')));
   }
-  id.leg_error_prior_std_rad = options.leg_tolerance_deg * kin::kDegToRad;
-  const kin::IdentificationResult result = kin::Identify(geometry, data, id);
-  if (result.status != SolveStatus::kOk) {
-    std::string message = result.message;
-    // "pose i" of the data is a line of the file.
-    const std::size_t at = message.find("pose ");
-    if (at == 0) {
-      const int pose = std::atoi(message.c_str() + 5);
-      if (pose >= 1 && pose <= static_cast<int>(lines.size()))
-        message = fmt::format("line {}{}", lines[static_cast<std::size_t>(pose - 1)],
-                              message.substr(message.find(':')));
-    }
-    throw io::InputError(fmt::format("{}: {}", input.name(), message));
-  }
+  throw io::InputError(fmt::format("{}: {}", file, message));
+}
+
+void PrintIdentification(const kin::IdentificationResult& result, bool jig) {
   for (const kin::IdentifiedParameter& p : result.parameters) {
     if (p.observable) {
       fmt::print(stderr, "spmtwin calibrate: {:<11} {:+.6e} rad  (std {:.2e} rad)\n", p.name,
@@ -208,9 +207,38 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
     }
   }
   fmt::print(stderr,
-             "spmtwin calibrate: {} poses, {} procedure; weighted RMS residual {:.3f} (about 1 "
-             "when the model fits)\n",
-             result.poses, jig ? "fixture" : "redundancy", result.rms_weighted_residual);
+             "spmtwin calibrate: {} poses ({} distinct), {} procedure; weighted RMS residual "
+             "{:.3f} (about 1 when the model fits)\n",
+             result.poses, result.distinct_poses, jig ? "fixture" : "redundancy",
+             result.rms_weighted_residual);
+  fmt::print(stderr,
+             "spmtwin calibrate: the data's Jacobian determines {} of the {} parameters' "
+             "directions; condition number of the observable ones {:.3g}\n",
+             result.data_rank, result.parameters.size(), result.condition_number);
+}
+
+// `spmtwin calibrate`: bench readings (the fkm input's columns; qw,qx,qy,qz per row for a
+// jig) -> an identified-geometry YAML.
+int RunCalibrate(const CalibrateCommandOptions& options) {
+  RefuseOutputOverInputs(options.out, {options.in, options.geometry});
+  const kin::MasterGeometry geometry = io::MasterGeometryOrDefault(options.geometry);
+  InputStream input(options.in);
+  const BenchFile bench = ReadBenchFile(input, options.jig_std_deg);
+  kin::IdentificationOptions id;
+  id.reading_std_rad = bench.reading_std_rad;
+  // The parameters: those asked, else every sensed joint's zero offset.
+  if (options.parameters.empty()) {
+    for (std::size_t j : bench.sensed)
+      id.parameters.push_back(std::string("offset_") + kin::kMasterJointColumns[j]);
+  } else {
+    std::stringstream names(options.parameters);
+    for (std::string name; std::getline(names, name, ',');) id.parameters.push_back(name);
+  }
+  id.leg_error_prior_std_rad = options.leg_tolerance_deg * kin::kDegToRad;
+  const kin::IdentificationResult result = kin::Identify(geometry, bench.data, id);
+  if (result.status != SolveStatus::kOk)
+    ThrowIdentificationFailure(input.name(), bench, result.message);
+  PrintIdentification(result, bench.jig);
   if (const std::string problem = io::IdentifiedValueProblem(result); !problem.empty()) {
     throw io::InputError(fmt::format(
         "{}: the identification found {}: these are no bench data of this device (no file "
@@ -230,6 +258,7 @@ struct IkCommandOptions {
 };
 
 int RunIk(const IkCommandOptions& options) {
+  RefuseOutputOverInputs(options.out, {options.in, options.geometry});
   const kin::MasterGeometry geometry = io::MasterGeometryOrDefault(options.geometry);
   InputStream input(options.in);
   io::CsvReader reader(input.stream(), input.name());

@@ -157,12 +157,18 @@ int ExitCodeOf(const sim::RunSummary& summary) {
 
 int RunRun(const RunOptions& options) {
   const io::Scenario scenario = io::LoadScenarioFile(options.scenario, options.settings);
-  sim::BuiltTwin twin = sim::CheckTwinBuilds(scenario);  // the twin checked is the one run
+  // The twin checked is the one run; with a plugin, the check loads none (no code runs before
+  // the scenario and its output folder are accepted) and the run builds the twin again.
+  const bool plugins = sim::HasPlugins(scenario);
+  sim::BuiltTwin twin = sim::CheckTwinBuilds(
+      scenario, nullptr, plugins ? sim::Plugins::kCheckFilesOnly : sim::Plugins::kLoad);
   const std::string out = options.out.empty() ? scenario.output_dir : options.out;
   sim::RunOptions run_options;
   run_options.overwrite = options.overwrite;
+  std::FILE* progress = options.quiet ? nullptr : stderr;
   const sim::RunSummary summary =
-      sim::RunScenario(std::move(twin), out, options.quiet ? nullptr : stderr, run_options);
+      plugins ? sim::RunScenario(scenario, out, progress, run_options)
+              : sim::RunScenario(std::move(twin), out, progress, run_options);
   if (!options.quiet) {
     fmt::print(stderr,
                "spmtwin run {}: {} after {:.3f} s simulated ({} ticks), {:.1f}x real time\n",

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <thread>
@@ -61,6 +62,34 @@ struct MonteCarloOptions {
   std::uint32_t first_seed = 1;
 };
 
+// Each seed's status (a seed failed when any of its methods' rows did not end ok).
+std::map<std::uint32_t, std::string> SeedStatuses(const std::vector<io::MonteCarloRow>& rows) {
+  std::map<std::uint32_t, std::string> statuses;
+  for (const io::MonteCarloRow& r : rows) {
+    std::string& status = statuses[r.seed];
+    if (status.empty() || status == "ok") status = r.status;
+  }
+  return statuses;
+}
+
+// A campaign's exit code: 0 when every run ended ok; else it says how many did not, by status,
+// and exits 4 when any could not write its outputs (io_error), 1 otherwise.
+template <typename Key>
+int CampaignExitCode(const char* command, const char* what,
+                     const std::map<Key, std::string>& statuses) {
+  std::map<std::string, long> by_status;
+  for (const auto& [key, status] : statuses) ++by_status[status];
+  const long ok = by_status.count("ok") ? by_status.at("ok") : 0;
+  const long failed = static_cast<long>(statuses.size()) - ok;
+  if (failed == 0) return 0;
+  std::string list;
+  for (const auto& [status, n] : by_status)
+    if (status != "ok") list += fmt::format("{}{}: {}", list.empty() ? "" : ", ", status, n);
+  fmt::print(stderr, "{}: {} of {} {}s did not end ok ({}); --resume runs them again\n", command,
+             failed, statuses.size(), what, list);
+  return by_status.count("io_error") ? kExitOutputError : 1;
+}
+
 int RunMonteCarloCommand(const MonteCarloOptions& o) {
   studies::MonteCarloPlan plan;
   plan.first_seed = o.first_seed;
@@ -74,7 +103,7 @@ int RunMonteCarloCommand(const MonteCarloOptions& o) {
   const auto rows = studies::RunMonteCarlo(scenario, plan, out, stderr);
   fmt::print(stderr, "spmtwin montecarlo: {} rows in {}/montecarlo_{}_of_{}.csv\n", rows.size(),
              out, plan.shard, plan.shards);
-  return 0;
+  return CampaignExitCode("spmtwin montecarlo", "seed", SeedStatuses(rows));
 }
 
 struct SweepOptions {
@@ -118,7 +147,7 @@ int RunSweepCommand(const SweepOptions& o) {
                  ? 1e3 * (cost.wall_s * cores - cost.cpu_s) / static_cast<double>(cost.runs)
                  : 0.0,
              out, plan.shard, plan.shards);
-  return 0;
+  return CampaignExitCode("spmtwin sweep", "run", cost.statuses);
 }
 
 struct MergeOptions {
@@ -135,9 +164,10 @@ int RunMerge(const MergeOptions& o) {
     if (csv.empty() && !o.out.empty() && o.out != "-")
       csv = fs::path(o.out).replace_extension(".csv").string();
     if (!csv.empty()) io::WriteWholeFile(csv, merged.csv);
-    fmt::print(stderr, "spmtwin merge: sweep '{}', {} runs{}{}\n", table.campaign.name,
-               table.campaign.runs, o.out.empty() ? "" : " -> " + o.out,
-               csv.empty() ? "" : " and " + csv);
+    fmt::print(stderr,
+               "spmtwin merge: sweep '{}', {} runs ({} not ok, left out of the figures){}{}\n",
+               table.campaign.name, table.campaign.runs, merged.runs_not_ok,
+               o.out.empty() ? "" : " -> " + o.out, csv.empty() ? "" : " and " + csv);
     return 0;
   }
   if (!o.csv.empty())
@@ -145,8 +175,12 @@ int RunMerge(const MergeOptions& o) {
         "--csv: the per-point table of a sweep's shards; these are Monte Carlo shards");
   const io::MonteCarloTable table = io::ReadMonteCarloRows(o.files);
   io::WriteWholeFile(o.out, studies::MergeMonteCarlo(table));
-  fmt::print(stderr, "spmtwin merge: {} seeds of scenario '{}' x {} methods{}\n",
-             table.campaign.seeds, table.campaign.scenario, table.methods.size(),
+  const long not_ok = std::count_if(table.rows.begin(), table.rows.end(),
+                                    [](const io::MonteCarloRow& r) { return r.status != "ok"; });
+  fmt::print(stderr,
+             "spmtwin merge: {} seeds of scenario '{}' x {} methods ({} rows not ok, left out of "
+             "the figures){}\n",
+             table.campaign.seeds, table.campaign.scenario, table.methods.size(), not_ok,
              o.out.empty() ? "" : " -> " + o.out);
   return 0;
 }

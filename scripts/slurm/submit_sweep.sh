@@ -22,7 +22,11 @@ spmtwin=$(realpath "${SPMTWIN:-$here/../../build/apps/spmtwin}")
 [[ "$shards" =~ ^[1-9][0-9]*$ ]] || { echo "submit_sweep: SHARDS must be a positive integer, got '$shards'" >&2; exit 2; }
 command -v sbatch >/dev/null || { echo "submit_sweep: sbatch not found (is this a Slurm login node?)" >&2; exit 2; }
 # A controller that answers, before anything is created (sinfo says why when none does).
-if ! answer=$(sinfo --noheader --format=%P 2>&1); then
+# sinfo can wait a long time for one that is not there (it retries the configuration's
+# sources), so it gets SPMTWIN_SINFO_TIMEOUT_S (default 20 s).
+sinfo_timeout_s=${SPMTWIN_SINFO_TIMEOUT_S:-20}
+if ! answer=$(timeout "$sinfo_timeout_s" sinfo --noheader --format=%P 2>&1); then
+  [[ -n "$answer" ]] || answer="no answer within $sinfo_timeout_s s"
   echo "submit_sweep: no Slurm cluster answers from this machine (sinfo: ${answer//$'\n'/ }); nothing was created or queued" >&2
   exit 2
 fi

@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include <fmt/format.h>
 
@@ -12,11 +13,27 @@
 namespace spmtwin::sim {
 namespace {
 
+// What makes `path` no plugin library, read from its file alone ("" when it is an ELF shared
+// object): a missing file, or another kind of file.
+std::string PluginFileProblem(const std::string& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) return fmt::format("no such file: {}", path);
+  // The ELF header: magic, then (offset 16, little-endian on the machines spmtwin runs on)
+  // the object's type, ET_DYN (3) for a shared object.
+  std::ifstream in(path, std::ios::binary);
+  unsigned char header[18] = {};
+  in.read(reinterpret_cast<char*>(header), sizeof header);
+  const bool elf = in.gcount() == sizeof header && header[0] == 0x7f && header[1] == 'E' &&
+                   header[2] == 'L' && header[3] == 'F';
+  if (!elf || header[16] != 3 || header[17] != 0)
+    return fmt::format("{} is not a shared library (an ELF shared object)", path);
+  return "";
+}
+
 // Loads a plugin library and reads its table entry; `fail` throws the located error.
 template <typename Fail>
 ResolvedController LoadPlugin(const std::string& path, Fail&& fail) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) fail(fmt::format("no such file: {}", path));
+  if (const std::string problem = PluginFileProblem(path); !problem.empty()) fail(problem);
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) fail(fmt::format("cannot load the library: {}", dlerror()));
   std::shared_ptr<void> library(handle, [](void* h) { dlclose(h); });
@@ -56,6 +73,13 @@ std::string ControllerRegistry::BuiltinNames() const {
   for (const ControllerPlugin* plugin : builtins_)
     names += (names.empty() ? "" : ", ") + std::string(plugin->name);
   return names;
+}
+
+void ControllerRegistry::CheckPluginFile(const std::string& scenario_path,
+                                         const io::ControllerSpec& spec) const {
+  const io::YamlMap entry(spec.entry, scenario_path, spec.where);
+  if (const std::string problem = PluginFileProblem(spec.path); !problem.empty())
+    entry.Fail("plugin", problem);
 }
 
 ResolvedController ControllerRegistry::Resolve(const std::string& scenario_path,

@@ -29,6 +29,11 @@ class ControllerRegistry {
   // spmtwin_controller_plugin, or one built for another controller ABI.
   ResolvedController Resolve(const std::string& scenario_path, const io::ControllerSpec& spec);
 
+  // A plugin's library checked without loading it (no code of it runs): the file exists and
+  // is an ELF shared object. Throws io::InputError located at the spec otherwise. What the
+  // library exports, its ABI version and its params are checked only when it is loaded.
+  void CheckPluginFile(const std::string& scenario_path, const io::ControllerSpec& spec) const;
+
   // "fkm_monitor, teleop", for messages.
   std::string BuiltinNames() const;
 

@@ -1,5 +1,6 @@
 #include "sim/runner/scenario_runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -155,6 +156,28 @@ std::string ScenarioFileDigest(const std::string& path) {
   return io::Fnv1a64(bytes.str());
 }
 
+// What identifies the run beyond the program: the scenario as run (its document after --set
+// or a sweep's point), its seeds, every file it read and the model compiled: two runs with
+// equal provenance are the same run.
+void WriteInputProvenance(const io::Scenario& scenario, const Twin* twin, SummaryJson& j) {
+  j.Text("scenario_fnv1a64", io::Fnv1a64(YAML::Dump(scenario.document)));
+  j.BeginObject("seeds");
+  if (scenario.random_hand.enabled) j.Integer("hand", scenario.random_hand.seed);
+  j.Integer("sensors", scenario.sensors.seed);
+  j.Integer("device", scenario.device.seed);
+  j.EndObject();
+  j.Text("model_fnv1a64", twin != nullptr ? twin->model_digest() : "not built");
+  j.BeginObject("files");
+  int plugins = 0;
+  for (const auto& [role, path] : io::InputFilesOf(scenario)) {
+    j.BeginObject(role == "plugin" ? fmt::format("plugin {}", ++plugins) : role);
+    j.Text("path", path);
+    j.Text("fnv1a64", ScenarioFileDigest(path));
+    j.EndObject();
+  }
+  j.EndObject();
+}
+
 // summary.json: the run, then what the twin's recorders and the snapshots say.
 nlohmann::ordered_json SummaryDocument(const io::Scenario& scenario, const RunSummary& r,
                                        const Twin* twin, const RunOutputs& outputs) {
@@ -173,6 +196,7 @@ nlohmann::ordered_json SummaryDocument(const io::Scenario& scenario, const RunSu
   j.Text("compiler", build.compiler);
   j.Text("mujoco_version", MujocoVersion());
   j.Text("scenario_file_fnv1a64", ScenarioFileDigest(scenario.source));
+  WriteInputProvenance(scenario, twin, j);
   j.EndObject();
   j.Text("status", ToString(r.status));
   j.Text("message", r.message);
@@ -296,16 +320,21 @@ io::Scenario LoadScenario(const std::string& path) { return LoadScenario(path, {
 
 io::Scenario LoadScenario(const std::string& path, const std::vector<std::string>& settings) {
   io::Scenario scenario = io::LoadScenarioFile(path, settings);
-  CheckTwinBuilds(scenario);
+  CheckTwinBuilds(scenario, nullptr, Plugins::kCheckFilesOnly);  // a validation: no code loaded
   return scenario;
 }
 
-BuiltTwin CheckTwinBuilds(const io::Scenario& scenario, ModelCache* models) {
+bool HasPlugins(const io::Scenario& scenario) {
+  return std::any_of(scenario.controllers.begin(), scenario.controllers.end(),
+                     [](const io::ControllerSpec& c) { return c.is_plugin; });
+}
+
+BuiltTwin CheckTwinBuilds(const io::Scenario& scenario, ModelCache* models, Plugins plugins) {
   const auto start = Clock::now();
   const double start_cpu_s = io::ThreadCpuSeconds();
   ControllerRegistry registry;  // the twin keeps the plugin libraries it loaded
   BuiltTwin built;
-  built.twin = std::make_unique<Twin>(scenario, registry, models);  // every controller built
+  built.twin = std::make_unique<Twin>(scenario, registry, models, plugins);
   built.wall_s = Seconds(Clock::now() - start);
   built.cpu_s = io::ThreadCpuSeconds() - start_cpu_s;
   return built;
@@ -319,6 +348,8 @@ RunSummary RunScenario(const io::Scenario& scenario, const std::string& output_d
 RunSummary RunScenario(BuiltTwin built, const std::string& output_dir, std::FILE* progress,
                        const RunOptions& options) {
   if (!built.twin) throw std::invalid_argument("RunScenario: no twin was built");
+  if (!built.twin->plugins_loaded())
+    throw std::invalid_argument("RunScenario: a twin built to check, without its plugins");
   const io::Scenario& scenario = built.twin->scenario();  // not the twin's: it outlives it
   return RunTwin(scenario, std::move(built), output_dir, progress, options);
 }

@@ -35,7 +35,12 @@ struct BuiltTwin {
 // controllers' params, the model's parts and cameras); throws io::InputError. The twin is
 // ready to run once: give it to RunScenario rather than build another. `models` (may be
 // null): the compiled models to copy from (model_cache.h).
-BuiltTwin CheckTwinBuilds(const io::Scenario& scenario, ModelCache* models = nullptr);
+// With Plugins::kCheckFilesOnly (a validation) no plugin is loaded, only its file checked;
+// such a twin cannot be run (RunScenario builds its own).
+BuiltTwin CheckTwinBuilds(const io::Scenario& scenario, ModelCache* models = nullptr,
+                          Plugins plugins = Plugins::kLoad);
+// Whether the scenario names a plugin (a library whose code runs when it is loaded).
+bool HasPlugins(const io::Scenario& scenario);
 
 // How a run ended (written as "ok", "diverged", "error", "interrupted", "io_error").
 enum class RunStatus {

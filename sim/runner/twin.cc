@@ -1,9 +1,12 @@
 #include "sim/runner/twin.h"
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 
 #include <fmt/format.h>
 
+#include "io/build_info.h"
 #include "io/input_error.h"
 #include "io/yaml_fields.h"
 #include "sim/mjcf/master_mjcf.h"
@@ -127,16 +130,21 @@ void SetTissue(const io::Scenario& scenario, mjModel* model) {
 }
 
 // The scenario's model: its model file, or the MJCF of its device; compiled, or copied from
-// `models` (may be null).
+// `models` (may be null). `digest`: the FNV-1a digest of the MJCF it was compiled from.
 ModelPtr CompileModel(const io::Scenario& scenario, const kin::AsBuiltDevice& device,
-                      ModelCache* models) {
+                      ModelCache* models, std::string& digest) {
   if (!scenario.device.enabled) {
+    std::ifstream in(scenario.model_path, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    digest = io::Fnv1a64(bytes.str());
     return models ? models->CopyOfFile(scenario.model_path) : LoadModelFile(scenario.model_path);
   }
   mjcf::MasterModelOptions options;
   options.pin_theta5A = scenario.device.pinned;
   options.pin_stiffness_Nm_per_rad = scenario.device.pin_stiffness_Nm_per_rad;
   const std::string xml = mjcf::MasterMjcf(device, options);
+  digest = io::Fnv1a64(xml);
   const std::string name = "the scenario's device";
   return models ? models->CopyOfText(xml, name) : LoadModelString(xml, name);
 }
@@ -158,7 +166,8 @@ void CheckModelParts(const io::Scenario& scenario, const mjModel* model) {
 
 }  // namespace
 
-Twin::Twin(const io::Scenario& scenario, ControllerRegistry& registry, ModelCache* models)
+Twin::Twin(const io::Scenario& scenario, ControllerRegistry& registry, ModelCache* models,
+           Plugins plugins)
     : scenario_(scenario),
       device_(DeviceOf(scenario)),
       master_model_(kin::AsBuiltDevice::Nominal(scenario.geometry)) {
@@ -176,8 +185,13 @@ Twin::Twin(const io::Scenario& scenario, ControllerRegistry& registry, ModelCach
   loop_->ReserveForEnvironment(master_->finger());
   DriveHand();
   AddSlaveForces();
-  for (const io::ControllerSpec& spec : scenario.controllers)
-    AddController(scenario, spec, registry);
+  plugins_loaded_ = plugins == Plugins::kLoad;
+  for (const io::ControllerSpec& spec : scenario.controllers) {
+    if (spec.is_plugin && !plugins_loaded_)
+      registry.CheckPluginFile(scenario.source, spec);  // no code of it runs
+    else
+      AddController(scenario, spec, registry);
+  }
   CollectRecorders();
 }
 
@@ -185,7 +199,7 @@ Twin::~Twin() = default;
 
 void Twin::LoadModel(ModelCache* models) {
   try {
-    model_ = CompileModel(scenario_, device_, models);
+    model_ = CompileModel(scenario_, device_, models, model_digest_);
     model_->opt.timestep = scenario_.physics_timestep_s;
     master_ = std::make_unique<MasterBinding>(model_.get());
     SetTissue(scenario_, model_.get());

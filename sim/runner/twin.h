@@ -21,6 +21,10 @@
 
 namespace spmtwin::sim {
 
+// Whether a twin loads its controller plugins (their code runs: constructors at dlopen) or
+// only checks their files (a validation: `sweep --check`, the check before a run).
+enum class Plugins { kLoad, kCheckFilesOnly };
+
 class Twin {
  public:
   // Builds the twin of `scenario` (kept by reference: it must outlive the twin). Throws
@@ -29,15 +33,22 @@ class Twin {
   // or calibration pose out of reach, a controller that cannot be found or loaded, or that
   // refuses its params. With `models` (may be null), the model is a copy of the one that
   // cache compiled from the same MJCF (once for all the twins that share it).
-  Twin(const io::Scenario& scenario, ControllerRegistry& registry, ModelCache* models = nullptr);
+  // With Plugins::kCheckFilesOnly the plugins are left out (their files checked: an ELF
+  // shared object); such a twin is for checking, not for running.
+  Twin(const io::Scenario& scenario, ControllerRegistry& registry, ModelCache* models = nullptr,
+       Plugins plugins = Plugins::kLoad);
   ~Twin();
   Twin(const Twin&) = delete;
   Twin& operator=(const Twin&) = delete;
 
   const io::Scenario& scenario() const { return scenario_; }
+  bool plugins_loaded() const { return plugins_loaded_; }
   ControlLoop& loop() { return *loop_; }
   const mjModel* model() const { return model_.get(); }
   const kin::AsBuiltDevice& device() const { return device_; }
+  // The FNV-1a digest of the MJCF the model was compiled from (the model file's bytes, or the
+  // device's generated text).
+  const std::string& model_digest() const { return model_digest_; }
   mjData* data() { return data_.get(); }
   // Every recorder, in the order of the log's columns: the ground truth, the controllers
   // in the scenario's order, the mechanism.
@@ -67,7 +78,9 @@ class Twin {
   // The device the controllers read the joints through: the nominal one, or with the leg
   // errors the scenario's identification found.
   std::optional<kin::AsBuiltDevice> master_model_;
+  bool plugins_loaded_ = true;
   ModelPtr model_;
+  std::string model_digest_;
   DataPtr data_;
   std::unique_ptr<MasterBinding> master_;
   std::unique_ptr<MasterSensorStage> sensors_;

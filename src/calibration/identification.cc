@@ -5,7 +5,10 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <sstream>
+#include <string>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -276,6 +279,264 @@ std::optional<MasterJointAngles> DeviceReadings(const AsBuiltDevice& device,
   return FromArray(q);
 }
 
+namespace {
+
+// Identify's steps, each a function of what the one before found.
+
+// The parameters asked, by name, each once.
+std::string AskedParameters(const IdentificationOptions& options,
+                            std::vector<ParameterRef>& asked) {
+  const std::vector<ParameterRef> all = AllParameters();
+  for (const std::string& name : options.parameters) {
+    const auto it =
+        std::find_if(all.begin(), all.end(), [&](const ParameterRef& p) { return p.name == name; });
+    if (it == all.end()) return "unknown parameter '" + name + "'";
+    if (std::any_of(asked.begin(), asked.end(),
+                    [&](const ParameterRef& p) { return p.name == name; }))
+      return "parameter '" + name + "' is asked twice";
+    asked.push_back(*it);
+  }
+  if (asked.empty()) return "no parameter to identify";
+  if (!std::isfinite(options.leg_error_prior_std_rad) || options.leg_error_prior_std_rad < 0.0)
+    return "the legs' tolerance must be a finite angle >= 0";
+  if (!(options.max_observable_std_rad > 0.0))
+    return "the largest std of an observable parameter must be a positive angle";
+  if (!(options.distinct_pose_sigmas > 0.0) || !std::isfinite(options.distinct_pose_sigmas))
+    return "the distinct poses' separation must be a positive number of reading stds";
+  return "";
+}
+
+// The bench data against the problem: sensors, jig, finite readings.
+std::string DataProblem(const BenchData& data, const IdentificationOptions& options,
+                        const std::vector<std::size_t>& used) {
+  const std::size_t b = Index(J::k1B);
+  if (options.reading_std_rad[b] <= 0.0 || options.reading_std_rad[b + 1] <= 0.0 ||
+      options.reading_std_rad[b + 2] <= 0.0)
+    return "leg B's three joints must be sensed (they seed each pose)";
+  if (!data.jig_poses.empty()) {
+    if (data.jig_poses.size() != data.readings.size())
+      return "one jig pose per pose of readings is needed";
+    if (!(data.jig_std_rad > 0.0) || !std::isfinite(data.jig_std_rad))
+      return "the jig's accuracy must be a positive angle";
+  }
+  for (std::size_t i = 0; i < data.readings.size(); ++i) {
+    const MasterJointArray q = ToArray(data.readings[i]);
+    for (std::size_t j : used) {
+      if (!IsJointReading(q[j])) {
+        return "pose " + std::to_string(i + 1) + ": " + kMasterJointColumns[j] +
+               " is not a finite reading";
+      }
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+int DistinctPoseCount(const BenchData& data, const IdentificationOptions& options) {
+  std::vector<MasterJointArray> distinct;
+  for (const MasterJointAngles& reading : data.readings) {
+    const MasterJointArray q = ToArray(reading);
+    const bool repeats = std::any_of(distinct.begin(), distinct.end(), [&](const auto& seen) {
+      for (std::size_t j = 0; j < kMasterJointCount; ++j) {
+        const double s = options.reading_std_rad[j];
+        if (!(s > 0.0)) continue;  // not sensed
+        if (!(std::abs(WrapAngle(q[j] - seen[j])) <= options.distinct_pose_sigmas * s))
+          return false;
+      }
+      return true;
+    });
+    if (!repeats) distinct.push_back(q);
+  }
+  return static_cast<int>(distinct.size());
+}
+
+namespace {
+
+// Enough distinct poses for the unknowns: a repeated pose adds readings, not information.
+std::string PoseCountProblem(const BenchData& data, const IdentificationOptions& options,
+                             std::size_t sensed, std::size_t parameters, int& distinct) {
+  distinct = DistinctPoseCount(data, options);
+  const int poses = static_cast<int>(data.readings.size());
+  const int per_pose = static_cast<int>(sensed) + (data.jig_poses.empty() ? 0 : 3);
+  const int unknowns = 3 * distinct + static_cast<int>(parameters);
+  if (per_pose * distinct >= unknowns) return "";
+  std::string message = std::to_string(poses) + " poses";
+  if (distinct < poses) {
+    std::ostringstream sigmas;
+    sigmas << options.distinct_pose_sigmas;
+    message += ", " + std::to_string(distinct) +
+               " of them distinct (the others repeat one within " + sigmas.str() +
+               " reading stds),";
+  }
+  return message + " give " + std::to_string(per_pose * distinct) + " readings for " +
+         std::to_string(unknowns) +
+         " unknowns (3 per distinct pose and the parameters): more distinct poses are needed";
+}
+
+// What the data determine, from their own Jacobian at the nominal device.
+struct Observability {
+  std::vector<bool> observable;  // per parameter asked: by the data
+  std::vector<bool> solved;      // observable, or held by the legs' tolerance
+  std::vector<ParameterRef> to_solve;
+  int rank = 0;  // parameter directions the data determine within max_observable_std_rad
+  double condition_number = 0.0;  // of the observable columns, each scaled to unit norm
+};
+
+// The covariance (rad^2) of the columns `keep` of the data rows alone: a pseudo-inverse, so a
+// direction the data do not see has an infinite std instead of a NaN.
+Eigen::VectorXd DataOnlyStds(const Eigen::MatrixXd& data_rows, const std::vector<int>& keep) {
+  Eigen::MatrixXd columns(data_rows.rows(), static_cast<Eigen::Index>(keep.size()));
+  for (std::size_t c = 0; c < keep.size(); ++c)
+    columns.col(static_cast<Eigen::Index>(c)) = data_rows.col(keep[c]);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(columns, Eigen::ComputeThinV);
+  const Eigen::VectorXd& s = svd.singularValues();
+  Eigen::VectorXd variance = Eigen::VectorXd::Zero(columns.cols());
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    const double inverse_square =
+        s(i) > 0.0 ? 1.0 / (s(i) * s(i)) : std::numeric_limits<double>::infinity();
+    variance += inverse_square * svd.matrixV().col(i).cwiseAbs2();
+  }
+  return variance.cwiseSqrt();
+}
+
+// Column by column in the order asked, a parameter is observable when its column keeps more
+// than observability_tolerance of its norm outside the span of the observable ones before
+// it; then, while an observable parameter's std from the data alone exceeds
+// max_observable_std_rad, the last such one (in the order asked) is not.
+Observability ObservabilityOf(const Eigen::MatrixXd& jacobian, Eigen::Index data_rows,
+                              const IdentificationOptions& options,
+                              const std::vector<ParameterRef>& asked, bool with_prior) {
+  Observability o;
+  const Eigen::MatrixXd data = jacobian.topRows(data_rows);
+  const double largest_column = data.colwise().norm().maxCoeff();
+  std::vector<Eigen::VectorXd> basis;
+  for (Eigen::Index k = 0; k < data.cols(); ++k) {
+    Eigen::VectorXd column = data.col(k);
+    const double norm = column.norm();
+    // A column at the level of the finite differences' noise moves no residual at all.
+    bool keep = norm > options.observability_tolerance * largest_column;
+    if (keep) {
+      column /= norm;
+      for (int pass = 0; pass < 2; ++pass) {  // Gram-Schmidt, twice for stability
+        for (const Eigen::VectorXd& e : basis) column -= e.dot(column) * e;
+      }
+      keep = column.norm() > options.observability_tolerance;
+    }
+    o.observable.push_back(keep);
+    if (keep) basis.push_back(column.normalized());
+  }
+  for (;;) {
+    std::vector<int> kept;
+    for (std::size_t k = 0; k < o.observable.size(); ++k)
+      if (o.observable[k]) kept.push_back(static_cast<int>(k));
+    if (kept.empty()) break;
+    const Eigen::VectorXd std = DataOnlyStds(data, kept);
+    int worst = -1;
+    for (std::size_t c = 0; c < kept.size(); ++c)
+      if (!(std(static_cast<Eigen::Index>(c)) <= options.max_observable_std_rad)) worst = kept[c];
+    if (worst < 0) break;
+    o.observable[static_cast<std::size_t>(worst)] = false;
+  }
+  // The data's own rank and the observable columns' conditioning.
+  const Eigen::JacobiSVD<Eigen::MatrixXd> all(data);
+  for (Eigen::Index i = 0; i < all.singularValues().size(); ++i)
+    o.rank += all.singularValues()(i) * options.max_observable_std_rad >= 1.0 ? 1 : 0;
+  Eigen::MatrixXd scaled(data.rows(), 0);
+  for (std::size_t k = 0; k < o.observable.size(); ++k) {
+    if (!o.observable[k]) continue;
+    scaled.conservativeResize(Eigen::NoChange, scaled.cols() + 1);
+    scaled.col(scaled.cols() - 1) = data.col(static_cast<Eigen::Index>(k)).normalized();
+  }
+  if (scaled.cols() > 0) {
+    const Eigen::VectorXd s = Eigen::JacobiSVD<Eigen::MatrixXd>(scaled).singularValues();
+    o.condition_number =
+        s(s.size() - 1) > 0.0 ? s(0) / s(s.size() - 1) : std::numeric_limits<double>::infinity();
+  }
+  for (std::size_t k = 0; k < asked.size(); ++k) {
+    // With the tolerance's prior, a leg error the data cannot see is solved all the same:
+    // the prior holds it (and the gauge it shares with others) to the least-error device.
+    const bool held_by_prior = with_prior && asked[k].field != nullptr;
+    o.solved.push_back(o.observable[k] || held_by_prior);
+    if (o.solved.back()) o.to_solve.push_back(asked[k]);
+  }
+  return o;
+}
+
+// Levenberg-Marquardt on the parameters to solve; the covariance at the solution (rad^2).
+std::string Solve(ReducedProblem& problem, const IdentificationOptions& options, int seen,
+                  IdentificationResult& result, Eigen::VectorXd& x, Eigen::MatrixXd& covariance) {
+  LmFunctor functor{&problem, &result.evaluations};
+  Eigen::LevenbergMarquardt<LmFunctor> lm(functor);
+  lm.parameters.ftol = 1e-15;
+  lm.parameters.xtol = 1e-15;
+  lm.parameters.gtol = 0.0;
+  lm.parameters.maxfev = options.max_evaluations;
+  const Eigen::LevenbergMarquardtSpace::Status status = lm.minimize(x);
+  if (status == Eigen::LevenbergMarquardtSpace::ImproperInputParameters ||
+      status == Eigen::LevenbergMarquardtSpace::UserAsked || !x.allFinite()) {
+    return "the least-squares solve failed";
+  }
+  if (status == Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation) {
+    return "the least-squares solve did not converge in " +
+           std::to_string(options.max_evaluations) + " evaluations";
+  }
+  Eigen::VectorXd f;
+  Eigen::MatrixXd jacobian;
+  if (!problem.Residuals(x, f) || !Jacobian(problem, x, jacobian))
+    return "the solution is no device";
+  const Eigen::MatrixXd information = jacobian.transpose() * jacobian;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(information);
+  covariance = ldlt.solve(Eigen::MatrixXd::Identity(information.rows(), information.cols()));
+  if (ldlt.info() != Eigen::Success || !covariance.allFinite() ||
+      (covariance.diagonal().array() <= 0.0).any())
+    return "the parameters' covariance at the solution is not defined (the data do not "
+           "determine them there)";
+  const double dof = static_cast<double>(result.residuals - 3 * result.distinct_poses - seen);
+  result.rms_weighted_residual =
+      dof > 0 ? std::sqrt(f.head(problem.data_residual_count()).squaredNorm() / dof) : 0.0;
+  // Residuals larger than the sigmas say (errors they do not describe: harmonics, play)
+  // widen the parameters' uncertainty by as much (the a-posteriori variance factor).
+  if (result.rms_weighted_residual > 1.0)
+    covariance *= result.rms_weighted_residual * result.rms_weighted_residual;
+  problem.Apply(x, result.errors, result.correction);
+  // A play estimated below 0 (no play, within its std) is applied as none.
+  for (double& play : result.correction.backlash_rad) play = std::max(play, 0.0);
+  result.poses_R = problem.poses();
+  return "";
+}
+
+// Each parameter asked, its value and std; the correlations of those solved, in [-1, 1].
+void Report(const std::vector<ParameterRef>& asked, const Observability& o,
+            const Eigen::VectorXd& x, const Eigen::MatrixXd& covariance,
+            IdentificationResult& result) {
+  int k = 0;
+  for (std::size_t i = 0; i < asked.size(); ++i) {
+    IdentifiedParameter p;
+    p.name = asked[i].name;
+    p.observable = o.observable[i];
+    p.from_prior = !p.observable && o.solved[i];
+    if (o.solved[i]) {
+      p.value = x(k);
+      p.std = std::sqrt(covariance(k, k));
+      ++k;
+    } else {
+      p.std = std::numeric_limits<double>::infinity();
+    }
+    result.parameters.push_back(p);
+  }
+  const Eigen::Index n = static_cast<Eigen::Index>(o.to_solve.size());
+  result.correlation.resize(n, n);
+  for (Eigen::Index r = 0; r < n; ++r) {
+    for (Eigen::Index c = 0; c < n; ++c) {
+      const double rho = covariance(r, c) / std::sqrt(covariance(r, r) * covariance(c, c));
+      result.correlation(r, c) = r == c ? 1.0 : std::clamp(rho, -1.0, 1.0);  // rounding only
+    }
+  }
+}
+
+}  // namespace
+
 IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& data,
                               const IdentificationOptions& options) {
   IdentificationResult result;
@@ -284,57 +545,19 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
     result.message = std::move(message);
     return result;
   };
-  // The parameters asked, checked.
-  const std::vector<ParameterRef> all = AllParameters();
   std::vector<ParameterRef> asked;
-  for (const std::string& name : options.parameters) {
-    const auto it =
-        std::find_if(all.begin(), all.end(), [&](const ParameterRef& p) { return p.name == name; });
-    if (it == all.end())
-      return fail(SolveStatus::kInvalidInput, "unknown parameter '" + name + "'");
-    if (std::any_of(asked.begin(), asked.end(),
-                    [&](const ParameterRef& p) { return p.name == name; }))
-      return fail(SolveStatus::kInvalidInput, "parameter '" + name + "' is asked twice");
-    asked.push_back(*it);
-  }
-  if (asked.empty()) return fail(SolveStatus::kInvalidInput, "no parameter to identify");
-  if (!std::isfinite(options.leg_error_prior_std_rad) || options.leg_error_prior_std_rad < 0.0)
-    return fail(SolveStatus::kInvalidInput, "the legs' tolerance must be a finite angle >= 0");
-  // The data, checked.
+  if (std::string problem = AskedParameters(options, asked); !problem.empty())
+    return fail(SolveStatus::kInvalidInput, std::move(problem));
   ReducedProblem full(nominal, data, options, asked);
-  const std::size_t b = Index(J::k1B);
-  if (options.reading_std_rad[b] <= 0.0 || options.reading_std_rad[b + 1] <= 0.0 ||
-      options.reading_std_rad[b + 2] <= 0.0)
-    return fail(SolveStatus::kInvalidInput,
-                "leg B's three joints must be sensed (they seed each pose)");
-  if (!data.jig_poses.empty()) {
-    if (data.jig_poses.size() != data.readings.size())
-      return fail(SolveStatus::kInvalidInput, "one jig pose per pose of readings is needed");
-    if (!(data.jig_std_rad > 0.0) || !std::isfinite(data.jig_std_rad))
-      return fail(SolveStatus::kInvalidInput, "the jig's accuracy must be a positive angle");
-  }
-  for (std::size_t i = 0; i < data.readings.size(); ++i) {
-    const MasterJointArray q = ToArray(data.readings[i]);
-    for (std::size_t j : full.used()) {
-      if (!IsJointReading(q[j])) {
-        return fail(SolveStatus::kInvalidInput, "pose " + std::to_string(i + 1) + ": " +
-                                                    kMasterJointColumns[j] +
-                                                    " is not a finite reading");
-      }
-    }
-  }
+  if (std::string problem = DataProblem(data, options, full.used()); !problem.empty())
+    return fail(SolveStatus::kInvalidInput, std::move(problem));
   result.poses = static_cast<int>(data.readings.size());
   result.residuals = full.data_residual_count();
-  const int unknowns = 3 * result.poses + static_cast<int>(asked.size());
-  if (result.residuals < unknowns) {
-    return fail(SolveStatus::kInvalidInput,
-                std::to_string(result.poses) + " poses give " + std::to_string(result.residuals) +
-                    " readings for " + std::to_string(unknowns) +
-                    " unknowns (3 per pose and the parameters): more poses are needed");
-  }
+  if (std::string problem =
+          PoseCountProblem(data, options, full.used().size(), asked.size(), result.distinct_poses);
+      !problem.empty())
+    return fail(SolveStatus::kInvalidInput, std::move(problem));
 
-  // Observability at the nominal device: each parameter's Jacobian column against the span
-  // of the observable ones before it (Gram-Schmidt, twice for stability).
   Eigen::MatrixXd jacobian;
   const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(asked.size()));
   Eigen::VectorXd f0;
@@ -346,92 +569,21 @@ IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& da
   if (!Jacobian(full, x0, jacobian))
     return fail(SolveStatus::kInvalidInput,
                 "the Jacobian cannot be computed at the nominal device");
-  std::vector<Eigen::VectorXd> basis;
-  std::vector<ParameterRef> to_solve;  // observable, or held by the prior
-  std::vector<bool> is_observable, solved;
-  const Eigen::Index data_rows = full.data_residual_count();
-  const double largest_column = jacobian.topRows(data_rows).colwise().norm().maxCoeff();
-  for (int k = 0; k < jacobian.cols(); ++k) {
-    Eigen::VectorXd column = jacobian.col(k).head(data_rows);
-    const double norm = column.norm();
-    // A column at the level of the finite differences' noise moves no residual at all.
-    bool keep = norm > options.observability_tolerance * largest_column;
-    if (keep) {
-      column /= norm;
-      for (int pass = 0; pass < 2; ++pass) {
-        for (const Eigen::VectorXd& e : basis) column -= e.dot(column) * e;
-      }
-      keep = column.norm() > options.observability_tolerance;
-    }
-    is_observable.push_back(keep);
-    if (keep) basis.push_back(column.normalized());
-    // With the tolerance's prior, a leg error the data cannot see is solved all the same:
-    // the prior holds it (and the gauge it shares with others) to the least-error device.
-    const bool held_by_prior =
-        full.prior_count() > 0 && asked[static_cast<std::size_t>(k)].field != nullptr;
-    solved.push_back(keep || held_by_prior);
-    if (solved.back()) to_solve.push_back(asked[static_cast<std::size_t>(k)]);
-  }
+  const Observability o =
+      ObservabilityOf(jacobian, full.data_residual_count(), options, asked, full.prior_count() > 0);
+  result.data_rank = o.rank;
+  result.condition_number = o.condition_number;
 
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(to_solve.size()));
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(o.to_solve.size()));
   Eigen::MatrixXd covariance;
-  if (!to_solve.empty()) {
-    ReducedProblem problem(nominal, data, options, to_solve);
-    LmFunctor functor{&problem, &result.evaluations};
-    Eigen::LevenbergMarquardt<LmFunctor> lm(functor);
-    lm.parameters.ftol = 1e-15;
-    lm.parameters.xtol = 1e-15;
-    lm.parameters.gtol = 0.0;
-    lm.parameters.maxfev = options.max_evaluations;
-    const Eigen::LevenbergMarquardtSpace::Status status = lm.minimize(x);
-    if (status == Eigen::LevenbergMarquardtSpace::ImproperInputParameters ||
-        status == Eigen::LevenbergMarquardtSpace::UserAsked || !x.allFinite()) {
-      return fail(SolveStatus::kNoRealRoot, "the least-squares solve failed");
-    }
-    if (status == Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation) {
-      return fail(SolveStatus::kNoRealRoot, "the least-squares solve did not converge in " +
-                                                std::to_string(options.max_evaluations) +
-                                                " evaluations");
-    }
-    Eigen::VectorXd f;
-    if (!problem.Residuals(x, f) || !Jacobian(problem, x, jacobian))
-      return fail(SolveStatus::kNoRealRoot, "the solution is no device");
-    covariance = (jacobian.transpose() * jacobian).inverse();
-    const auto seen = std::count(is_observable.begin(), is_observable.end(), true);
-    const double dof =
-        static_cast<double>(result.residuals - 3 * result.poses - static_cast<int>(seen));
-    result.rms_weighted_residual =
-        dof > 0 ? std::sqrt(f.head(full.data_residual_count()).squaredNorm() / dof) : 0.0;
-    // Residuals larger than the sigmas say (errors they do not describe: harmonics, play)
-    // widen the parameters' uncertainty by as much (the a-posteriori variance factor).
-    if (result.rms_weighted_residual > 1.0)
-      covariance *= result.rms_weighted_residual * result.rms_weighted_residual;
-    problem.Apply(x, result.errors, result.correction);
-    // A play estimated below 0 (no play, within its std) is applied as none.
-    for (double& play : result.correction.backlash_rad) play = std::max(play, 0.0);
-    result.poses_R = problem.poses();
+  if (!o.to_solve.empty()) {
+    ReducedProblem problem(nominal, data, options, o.to_solve);
+    const int seen = static_cast<int>(std::count(o.observable.begin(), o.observable.end(), true));
+    if (std::string problem_found = Solve(problem, options, seen, result, x, covariance);
+        !problem_found.empty())
+      return fail(SolveStatus::kNoRealRoot, std::move(problem_found));
   }
-  int k = 0;
-  for (std::size_t i = 0; i < asked.size(); ++i) {
-    IdentifiedParameter p;
-    p.name = asked[i].name;
-    p.observable = is_observable[i];
-    p.from_prior = !p.observable && solved[i];
-    if (solved[i]) {
-      p.value = x(k);
-      p.std = std::sqrt(covariance(k, k));
-      ++k;
-    } else {
-      p.std = std::numeric_limits<double>::infinity();
-    }
-    result.parameters.push_back(p);
-  }
-  const Eigen::Index n = static_cast<Eigen::Index>(to_solve.size());
-  result.correlation.resize(n, n);
-  for (Eigen::Index r = 0; r < n; ++r) {
-    for (Eigen::Index c = 0; c < n; ++c)
-      result.correlation(r, c) = covariance(r, c) / std::sqrt(covariance(r, r) * covariance(c, c));
-  }
+  Report(asked, o, x, covariance, result);
   result.status = SolveStatus::kOk;
   return result;
 }

@@ -16,7 +16,8 @@
 // reduced Jacobian at the solution (the poses marginalised), times the weighted residuals'
 // mean square when it exceeds 1 (errors the sigmas do not describe). Parameters the data cannot
 // separate are found before the solve (column by column, in the order asked, a parameter
-// whose Jacobian column is within `observability_tolerance` of the span of those before it)
+// whose Jacobian column is within `observability_tolerance` of the span of those before it,
+// then, while one's std from the data alone exceeds `max_observable_std_rad`, the last such)
 // and reported as unobservable, kept at their nominal value, never invented. With the legs'
 // tolerance as a prior (IdentificationOptions::leg_error_prior_std_rad) those leg errors are
 // solved under it and flagged from_prior; the a-posteriori factor then widens the prior's
@@ -65,6 +66,14 @@ struct IdentificationOptions {
   // A parameter whose scaled Jacobian column keeps less than this fraction of its norm
   // outside the span of the parameters before it is unobservable.
   double observability_tolerance = 1e-6;
+  // A parameter whose std from the data alone (the weighted data Jacobian at the nominal
+  // device, the other observable parameters free) exceeds this is not determined by them:
+  // unobservable (rad; 0.01 rad = 0.57 deg, ten times a large offset's size).
+  double max_observable_std_rad = 0.01;
+  // Two poses whose sensed readings all lie within this many reading stds of each other are
+  // one pose visited twice: they add readings, not information, and count once against the
+  // unknowns.
+  double distinct_pose_sigmas = 5.0;
   // The legs' manufacturing tolerance (rad, one std of every leg angle error; 0: none).
   // With it each leg-error parameter has a prior N(0, tolerance^2): what the data cannot see
   // (the frames' gauge: bench readings cannot tell a rotated handle from rotated axes) is
@@ -94,13 +103,24 @@ struct IdentificationResult {
   JointCorrection correction;  // offsets, harmonics, plays (0 where not asked): ReadingCorrector
   double rms_weighted_residual = 0.0;  // sqrt(chi^2 / (residuals - unknowns)): ~1 if the model fits
   int poses = 0, residuals = 0, evaluations = 0;
+  int distinct_poses = 0;  // poses that do not repeat an earlier one (distinct_pose_sigmas)
+  // The data's own Jacobian at the nominal device (weighted residuals per rad, every
+  // parameter asked): how many parameter directions it determines within
+  // max_observable_std_rad, and the condition number of the observable parameters' columns,
+  // each scaled to unit norm (infinite when they are dependent).
+  int data_rank = 0;
+  double condition_number = 0.0;
   std::vector<Eigen::Matrix3d> poses_R;  // the fitted orientations
 };
 
+// The poses of `data` that do not repeat an earlier one: some sensed reading farther than
+// options.distinct_pose_sigmas of its std from that pose's.
+int DistinctPoseCount(const BenchData& data, const IdentificationOptions& options);
+
 // Identifies `options.parameters` from `data`, around the `nominal` device. Never throws for
 // bad data: status kInvalidInput with a message naming the pose and joint (a NaN reading,
-// fewer poses than the problem needs, an unknown parameter, a jig pose the device cannot
-// reach); kNoRealRoot when the solve did not converge.
+// fewer distinct poses than the problem needs (a pose repeated counts once), an unknown parameter,
+// a jig pose the device cannot reach); kNoRealRoot when the solve did not converge.
 IdentificationResult Identify(const MasterGeometry& nominal, const BenchData& data,
                               const IdentificationOptions& options);
 

@@ -1,5 +1,7 @@
 // Plugins that go wrong in each way the loader must report, built from this one file with
 // TEST_PLUGIN_MODE set to one of the modes below (tests/CMakeLists.txt).
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "sim/controller.h"
@@ -8,6 +10,20 @@
 #define MODE_WRONG_ABI 2
 #define MODE_THROWS_AT_BUILD 3
 #define MODE_THROWS_AT_TICK 4
+#define MODE_MARKS_ITS_LOADING 5  // a constructor writes $SPMTWIN_TEST_PLUGIN_MARKER at dlopen
+
+#if TEST_PLUGIN_MODE == MODE_MARKS_ITS_LOADING
+// Runs when the library is loaded, before anything spmtwin asks of it: what a scenario's
+// plugin can do, and what a validation must never let happen.
+__attribute__((constructor)) static void MarkLoading() {
+  if (const char* marker = std::getenv("SPMTWIN_TEST_PLUGIN_MARKER")) {
+    if (std::FILE* f = std::fopen(marker, "a")) {
+      std::fputs("loaded\n", f);
+      std::fclose(f);
+    }
+  }
+}
+#endif
 
 namespace {
 
