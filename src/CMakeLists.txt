@@ -26,6 +26,7 @@ add_library(spmtwin_kin
   teleop/engagement.cc
   teleop/wave_slave_end.cc
   teleop/teleop_stats.cc
+  teleop/hold_steadiness.cc
   sensors/sensor_model.cc
   trajectory/hand_trajectory.cc
   trajectory/hand_reach.cc

@@ -72,6 +72,16 @@ void WriteForceFeedback(const HapticOptions& h, const kin::TeleopSummary& t,
   out.EndObject();
 }
 
+void WriteHold(const char* name, const kin::HoldVerdict& v, SummaryWriter& out) {
+  out.BeginObject(name);
+  out.Integer("steady", v.steady ? 1 : 0);
+  out.Number("drift_percent", v.drift_percent);
+  out.Number("amplitude_percent", v.amplitude_percent);
+  out.Number("envelope_growth", v.envelope_growth);
+  out.Text("reason", v.reason);
+  out.EndObject();
+}
+
 void WriteStability(const HapticOptions& h, const kin::TeleopSummary& t, SummaryWriter& out) {
   // std over |mean| in percent (100 without a mean: no force held is no verdict of stability)
   const auto oscillation = [](const kin::RunningStats& force) {
@@ -90,6 +100,10 @@ void WriteStability(const HapticOptions& h, const kin::TeleopSummary& t, Summary
   out.Number("contact_force_std_N", t.window_contact_force_N.population_std());
   out.Number("contact_oscillation_percent", oscillation(t.window_contact_force_N));
   out.Integer("contact_lost_ticks", t.window_contact_lost_ticks);
+  // Judged from the samples (drift, amplitude, envelope growth: src/teleop/hold_steadiness.h),
+  // beside the ratio above; not yet the verdict (issue 24).
+  WriteHold("tissue_hold", t.window_tissue_hold.Judge(), out);
+  WriteHold("contact_hold", t.window_contact_hold.Judge(), out);
   out.Integer("stable",
               oscillation_percent < kStableOscillationPercent && t.window_left_tissue_ticks == 0);
   out.EndObject();

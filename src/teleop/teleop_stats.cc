@@ -66,8 +66,12 @@ void TeleopStats::AddFeedback(const TeleopTick& tick, const TeleopObservation& s
 void TeleopStats::AddWindow(const TeleopTick& tick, const TeleopObservation& seen) {
   TeleopSummary& s = summary_;
   s.window_contact_force_N.Add(tick.environment_axial_N);
+  s.window_contact_hold.Add(seen.time_s, tick.environment_axial_N);
   s.window_contact_lost_ticks += !seen.contact;
-  if (seen.tissue_force_N) s.window_tissue_force_N.Add(*seen.tissue_force_N);
+  if (seen.tissue_force_N) {
+    s.window_tissue_force_N.Add(*seen.tissue_force_N);
+    s.window_tissue_hold.Add(seen.time_s, *seen.tissue_force_N);
+  }
   if (seen.tissue_indentation_m)
     s.window_left_tissue_ticks += *seen.tissue_indentation_m < kTissueAtRest_m;
 }

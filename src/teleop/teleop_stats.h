@@ -11,6 +11,7 @@
 
 #include "src/math/statistics.h"
 #include "src/slave/slave_kinematics.h"
+#include "src/teleop/hold_steadiness.h"
 #include "src/teleop/teleop_tick.h"
 
 namespace spmtwin::kin {
@@ -56,6 +57,8 @@ struct TeleopSummary {
   // the ticks the instrument had left the tissue and the ticks without contact.
   RunningStats window_tissue_force_N, window_contact_force_N;
   long window_left_tissue_ticks = 0, window_contact_lost_ticks = 0;
+  // The same two forces' samples, judged by their drift, amplitude and envelope growth.
+  HoldSteadiness window_tissue_hold, window_contact_hold;
 };
 
 class TeleopStats {
