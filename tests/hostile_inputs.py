@@ -23,6 +23,9 @@ SANITIZED = "ASAN_OPTIONS" in os.environ or "UBSAN_OPTIONS" in os.environ
 TIME_LIMIT_S = 600 if SANITIZED else 60
 
 
+SPMTWIN = [None]  # the program under test, set by main (a generator may run it)
+
+
 def scenario_text(extra=""):
     return (f"name: hostile\nduration_s: 0.1\nmodel: {os.path.join(MODELS, 'master.xml')}\n"
             f"hand: {{kind: random, seed: 1, segment_s: 1}}\nlog_solve_time: false\n{extra}")
@@ -82,6 +85,13 @@ def plugin_sweep(path):
                 "grid:\n  duration_s: [0.1]\n")
 
 
+def sweep_shard(path):
+    # A real shard, written by the program under test: a small sweep's only shard.
+    folder = os.path.dirname(path)
+    subprocess.run([SPMTWIN[0], "sweep", os.path.join(DATA, "..", "sweep_small.yaml"), "--out", folder,
+                    "--overwrite"], check=True, stderr=subprocess.DEVNULL)
+
+
 def copy_of(source):
     def write(path):
         shutil.copyfile(source, path)
@@ -99,6 +109,7 @@ GENERATORS = {
     "video_scenario": ("video.yaml", video_scenario),
     "text_plugin": ("text_plugin.yaml", plugin_scenario(os.path.join(DATA, "shadow_like.csv"))),
     "text_plugin_sweep": ("text_plugin_sweep.yaml", plugin_sweep),
+    "sweep_shard": ("sweep_0_of_1.csv", sweep_shard),
     "fkm_input_copy": ("fkm_input.csv", copy_of(os.path.join(DATA, "fkm_nan_reading.csv"))),
 }
 
@@ -166,6 +177,7 @@ def main(argv):
         print(__doc__, file=sys.stderr)
         return 2
     spmtwin, table = os.path.abspath(argv[0]), "--table" in argv[1:]
+    SPMTWIN[0] = spmtwin
     with open(os.path.join(DATA, "cases.json")) as f:
         cases = json.load(f)["cases"]
     failed = 0

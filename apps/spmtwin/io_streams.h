@@ -8,9 +8,9 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
-#include <initializer_list>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -46,17 +46,18 @@ class InputStream {
 // Refuses an output path that names one of the run's input files (the same file, through
 // any path or link): writing it would replace the data being read. "" and "-" are the
 // standard streams.
-inline void RefuseOutputOverInputs(const std::string& out,
-                                   std::initializer_list<std::string> inputs) {
+// `option` names the output in the message.
+inline void RefuseOutputOverInputs(const std::string& out, const std::vector<std::string>& inputs,
+                                   const std::string& option = "--out") {
   if (out.empty() || out == "-") return;
   for (const std::string& in : inputs) {
     if (in.empty() || in == "-") continue;
     std::error_code error;
     if (std::filesystem::equivalent(out, in, error)) {
       throw io::InputError(fmt::format(
-          "--out {}: that is an input of this run ({}): writing it would replace what is read; "
+          "{} {}: that is an input of this run ({}): writing it would replace what is read; "
           "give another output path",
-          out, in));
+          option, out, in));
     }
   }
 }

@@ -158,11 +158,13 @@ struct MergeOptions {
 int RunMerge(const MergeOptions& o) {
   if (!o.files.empty() && io::IsSweepShardFile(o.files.front())) {
     const io::SweepTable table = io::ReadSweepRows(o.files);
-    const studies::MergedSweep merged = studies::MergeSweep(table);
-    io::WriteWholeFile(o.out, merged.json);
     std::string csv = o.csv;
     if (csv.empty() && !o.out.empty() && o.out != "-")
       csv = fs::path(o.out).replace_extension(".csv").string();
+    RefuseOutputOverInputs(o.out, o.files);
+    RefuseOutputOverInputs(csv, o.files, o.csv.empty() ? "the table (--out with .csv)" : "--csv");
+    const studies::MergedSweep merged = studies::MergeSweep(table);
+    io::WriteWholeFile(o.out, merged.json);
     if (!csv.empty()) io::WriteWholeFile(csv, merged.csv);
     fmt::print(stderr,
                "spmtwin merge: sweep '{}', {} runs ({} not ok, left out of the figures){}{}\n",
@@ -173,6 +175,7 @@ int RunMerge(const MergeOptions& o) {
   if (!o.csv.empty())
     throw io::InputError(
         "--csv: the per-point table of a sweep's shards; these are Monte Carlo shards");
+  RefuseOutputOverInputs(o.out, o.files);
   const io::MonteCarloTable table = io::ReadMonteCarloRows(o.files);
   io::WriteWholeFile(o.out, studies::MergeMonteCarlo(table));
   const long not_ok = std::count_if(table.rows.begin(), table.rows.end(),
