@@ -123,7 +123,10 @@ void YamlMap::Fail(const std::string& key, const std::string& what) const {
                            mark.is_null() ? 0 : mark.column + 1, message));
 }
 
-bool YamlMap::Has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+bool YamlMap::Has(const std::string& key) const {
+  known_.insert(key);  // a key asked about is one this mapping understands
+  return static_cast<bool>(node_[key]);
+}
 
 YAML::Node YamlMap::Get(const std::string& key) {
   known_.insert(key);

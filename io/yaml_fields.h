@@ -96,7 +96,8 @@ class YamlMap {
   YAML::Node node_;
   std::string path_;
   std::string where_;
-  std::set<std::string> known_;  // keys read or asked for (optional ones too)
+  // Keys read or asked for (optional ones too, by Has): the unknown-key hint lists them all.
+  mutable std::set<std::string> known_;
 };
 
 }  // namespace spmtwin::io

@@ -87,6 +87,17 @@ TEST_F(TeleopScenario, BadTeleopParamsAreRefused) {
                 .find("the model has no slave (use models/teleop.xml)"),
             std::string::npos);
   EXPECT_EQ(error_of(kTeleopModel, "{method: classic, registration: {psi_deg: 90}}"), "accepted");
+  // The unknown-key hint lists every key, the optional ones read only when present too.
+  const std::string hint = error_of(kTeleopModel, "{scale: 2}");
+  for (const char* key : {"alignment_deg", "clutch_hold", "registration", "start_insertion_m",
+                          "insertion_scale", "force_feedback", "passivity", "stability_window_s"})
+    EXPECT_NE(hint.find(key), std::string::npos) << key << " missing from: " << hint;
+  EXPECT_NE(error_of(kTeleopModel, "{start_insertion_m: -1}")
+                .find(where + ".start_insertion_m: must be a number in [0, 0.2] m"),
+            std::string::npos);
+  EXPECT_NE(error_of(kTeleopModel, "{insertion_scale: 1e6}")
+                .find(where + ".insertion_scale: must be a number in (0, 100]"),
+            std::string::npos);
 }
 
 class TeleopTicks : public testing::MujocoTest {
