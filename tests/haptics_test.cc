@@ -148,6 +148,39 @@ TEST(WaveVariables, FreeSpaceReflectsNothingAndHeldContactRendersTheForce) {
 
 class Haptics : public testing::MujocoTest {};
 
+// The hand's port from physical quantities (the grip weld's constraint force against its
+// velocity, the finger's actuator power): on the passive master (no motor acts) the work the
+// hand did minus the change of the model's mechanical energy is what damping and friction
+// dissipated, so it is positive; with the haptic chain the operator, over the palpation, does
+// not receive more than it put in.
+TEST_F(Haptics, TheHandsPortEnergyBalancesOnThePassiveMaster) {
+  const fs::path dir = testing::FreshTestDir();
+  io::Scenario passive = LoadScenario(kScenarios + "default.yaml");
+  passive.snapshots.times_s.clear();
+  passive.duration_s = 3.0;
+  const RunSummary summary = RunScenario(passive, (dir / "passive").string(), nullptr);
+  ASSERT_EQ(summary.status, RunStatus::kOk) << summary.message;
+  const nlohmann::ordered_json& h = summary.json["hand_port"];
+  const double work_J = h["work_J"].get<double>();
+  const double dissipated_J = work_J - h["model_energy_change_J"].get<double>();
+  EXPECT_GT(h["work_in_J"].get<double>(), 1e-3);  // the hand moved the device
+  EXPECT_GT(dissipated_J, 0.0);
+  EXPECT_LT(dissipated_J, h["work_in_J"].get<double>() + 1e-9);
+  EXPECT_NEAR(work_J, h["work_in_J"].get<double>() - h["work_out_J"].get<double>(), 1e-12);
+  RecordProperty("passive_hand_work_mJ", testing::Scientific(1e3 * work_J));
+  RecordProperty("passive_dissipated_mJ", testing::Scientific(1e3 * dissipated_J));
+
+  io::Scenario haptic = LoadScenario(kScenarios + "haptic_palpation.yaml");
+  haptic.snapshots.times_s.clear();
+  const RunSummary palpation = RunScenario(haptic, (dir / "haptic").string(), nullptr);
+  ASSERT_EQ(palpation.status, RunStatus::kOk) << palpation.message;
+  const nlohmann::ordered_json& p = palpation.json["hand_port"];
+  EXPECT_GT(p["work_J"].get<double>(), 0.0);  // the operator ends having put energy in
+  RecordProperty("palpation_hand_work_mJ", testing::Scientific(1e3 * p["work_J"].get<double>()));
+  RecordProperty("palpation_received_max_uJ",
+                 testing::Scientific(1e6 * p["received_max_J"].get<double>()));
+}
+
 TEST_F(Haptics, PalpationMeetsTheTrackingAndRenderingTargets) {
   const fs::path dir = testing::FreshTestDir();
   io::Scenario scenario = LoadScenario(kScenarios + "haptic_palpation.yaml");

@@ -185,6 +185,7 @@ Twin::Twin(const io::Scenario& scenario, ControllerRegistry& registry, ModelCach
   loop_->ReserveForEnvironment(master_->finger());
   DriveHand();
   AddSlaveForces();
+  WatchAfterEachStep();
   plugins_loaded_ = plugins == Plugins::kLoad;
   for (const io::ControllerSpec& spec : scenario.controllers) {
     if (spec.is_plugin && !plugins_loaded_)
@@ -234,7 +235,16 @@ void Twin::AddSlaveForces() {
     throw io::InputError(fmt::format("{}: model: the slave has no force sensing: {}",
                                      scenario_.source, error.what()));
   }
-  loop_->AfterStep([this](const mjData* d) { slave_forces_->Update(model_.get(), d); });
+}
+
+void Twin::WatchAfterEachStep() {
+  hand_port_ = std::make_unique<HandPortRecorder>(
+      model_.get(), mj_name2id(model_.get(), mjOBJ_EQUALITY, mjcf::names::kHandGripWeld),
+      master_->finger());
+  loop_->AfterStep([this](const mjData* d) {
+    if (slave_forces_) slave_forces_->Update(model_.get(), d);
+    hand_port_->Update(model_.get(), d);
+  });
 }
 
 void Twin::CollectRecorders() {
@@ -252,6 +262,8 @@ void Twin::CollectRecorders() {
     summary_recorders_.push_back(slave_forces_.get());
   }
   log_recorders_.push_back(mechanism_.get());
+  log_recorders_.push_back(hand_port_.get());
+  summary_recorders_.push_back(hand_port_.get());
 }
 
 std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenario) {

@@ -68,6 +68,7 @@ class Twin {
   std::unique_ptr<MasterSensorStage> MakeSensors(const io::Scenario& scenario);
   void DriveHand();  // the hand's trajectory, set before every step
   void AddSlaveForces();
+  void WatchAfterEachStep();  // the slave's forces and the hand's port, after every step
   void AddController(const io::Scenario& scenario, const io::ControllerSpec& spec,
                      ControllerRegistry& registry);
   void CollectRecorders();
@@ -89,6 +90,7 @@ class Twin {
   std::unique_ptr<GroundTruthRecorder> truth_;
   std::unique_ptr<MechanismRecorder> mechanism_;
   std::unique_ptr<SlaveForceRecorder> slave_forces_;  // with a slave and its tissue
+  std::unique_ptr<HandPortRecorder> hand_port_;       // the energy through the hand's port
   std::vector<Recorder*> log_recorders_;
   std::vector<const Recorder*> summary_recorders_;
 };

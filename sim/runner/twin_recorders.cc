@@ -89,4 +89,57 @@ void SlaveForceRecorder::Summarize(SummaryWriter& out) const {
   out.EndObject();
 }
 
+HandPortRecorder::HandPortRecorder(const mjModel* model, int grip_weld, int finger_actuator)
+    : grip_weld_(grip_weld),
+      finger_(finger_actuator),
+      scratch_(static_cast<std::size_t>(model->nv)) {}
+
+double HandPortRecorder::MechanicalEnergy(const mjModel* m, const mjData* d) {
+  double potential = 0.0;
+  for (int b = 1; b < m->nbody; ++b) {
+    if (m->body_mocapid[b] >= 0) continue;  // moved by the scenario, not by the dynamics
+    for (int a = 0; a < 3; ++a)
+      potential -= m->body_mass[b] * m->opt.gravity[a] * d->xipos[3 * b + a];
+  }
+  double* M_qvel = scratch_.data();
+  mj_mulM(m, d, M_qvel, d->qvel);
+  double kinetic = 0.0;
+  for (int i = 0; i < m->nv; ++i) kinetic += 0.5 * d->qvel[i] * M_qvel[i];
+  return potential + kinetic;
+}
+
+void HandPortRecorder::Update(const mjModel* m, const mjData* d) {
+  double power = 0.0;
+  if (grip_weld_ >= 0 && m->eq_active[grip_weld_]) {
+    for (int r = 0; r < d->nefc; ++r) {
+      if (d->efc_type[r] == mjCNSTR_EQUALITY && d->efc_id[r] == grip_weld_)
+        power += d->efc_force[r] * d->efc_vel[r];
+    }
+  }
+  if (finger_ >= 0) power += d->actuator_force[finger_] * d->actuator_velocity[finger_];
+  const double work = power * m->opt.timestep;
+  power_W_ = power;
+  work_J_ += work;
+  (work >= 0.0 ? work_in_J_ : work_out_J_) += std::abs(work);
+  received_max_J_ = std::max(received_max_J_, -work_J_);
+  last_energy_J_ = MechanicalEnergy(m, d);
+  if (std::isnan(first_energy_J_)) first_energy_J_ = last_energy_J_;
+}
+
+void HandPortRecorder::Record(const ControlTick& tick, LogRow& row) {
+  (void)tick;
+  row.Number("hand_power_W", power_W_);
+  row.Number("hand_work_J", work_J_);
+}
+
+void HandPortRecorder::Summarize(SummaryWriter& out) const {
+  out.BeginObject("hand_port");
+  out.Number("work_J", work_J_);
+  out.Number("work_in_J", work_in_J_);
+  out.Number("work_out_J", work_out_J_);
+  out.Number("received_max_J", received_max_J_);
+  out.Number("model_energy_change_J", last_energy_J_ - first_energy_J_);
+  out.EndObject();
+}
+
 }  // namespace spmtwin::sim

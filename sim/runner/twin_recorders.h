@@ -1,6 +1,11 @@
 // The twin's own recorders: the ground truth, and the health of the simulated mechanism.
 #pragma once
 
+#include <cmath>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
 #include "sim/controller.h"
 #include "sim/master_binding.h"
 #include "sim/slave_forces.h"
@@ -34,6 +39,33 @@ class MechanismRecorder final : public Recorder {
   const MasterBinding& binding_;
   const kin::HandTrajectory& hand_;
   kin::RunningStats closure_rad_, closure_m_, hand_lag_rad_;
+};
+
+// The energy that crossed the hand's port (issue 24), from physical quantities only: after
+// every physics step, the power the hand puts into the device, the grip weld's constraint
+// force times its constraint-space velocity (sum over its rows of efc_force * efc_vel: the
+// generalized force J^T f against qvel) plus the finger's actuator force times its velocity,
+// integrated over the step. Log columns hand_power_W and hand_work_J (the work the hand has
+// done so far, net); summary.json `hand_port`: work_J (net), work_in_J and work_out_J (the
+// steps the hand put energy in, and took it out: what the operator received), received_max_J
+// (the most the operator had received net at any time), and the model's mechanical energy
+// change (kinetic + gravity's potential of every body but the mocap ones, first step to last;
+// for a passive device the hand's work minus it is what damping and friction dissipated).
+class HandPortRecorder final : public Recorder {
+ public:
+  HandPortRecorder(const mjModel* model, int grip_weld, int finger_actuator);
+  void Update(const mjModel* m, const mjData* d);
+  void Record(const ControlTick& tick, LogRow& row) override;
+  void Summarize(SummaryWriter& summary) const override;
+
+ private:
+  double MechanicalEnergy(const mjModel* m, const mjData* d);
+
+  int grip_weld_, finger_;
+  std::vector<double> scratch_;  // M qvel
+  double power_W_ = 0.0, work_J_ = 0.0, work_in_J_ = 0.0, work_out_J_ = 0.0;
+  double received_max_J_ = 0.0;
+  double first_energy_J_ = NAN, last_energy_J_ = NAN;
 };
 
 // The forces on the slave's instrument (sim/slave_forces.h), read after every physics step
