@@ -336,6 +336,22 @@ TEST_F(ScenarioRun, PhiAgainstZeroIsThePhiItselfOverTheTicksTheCutKeeps) {
   EXPECT_LT(zero["methods"]["classic"]["phi_ticks"].get<long>(),
             truth["methods"]["classic"]["phi_ticks"].get<long>());
   EXPECT_LT(truth["methods"]["classic"]["phi_ticks"].get<long>(), 2000);
+  // The figures for every cut beside the one chosen: the chosen one's are the headline's, and
+  // a higher cut counts fewer ticks.
+  const nlohmann::json& by_cut = zero["methods"]["serial"]["phi_error_by_min_theta_deg"];
+  EXPECT_EQ(by_cut["15"]["ticks"], zero["methods"]["serial"]["phi_ticks"]);
+  EXPECT_DOUBLE_EQ(by_cut["15"]["mean_deg"].get<double>(),
+                   zero["methods"]["serial"]["phi_error_mean_deg"].get<double>());
+  EXPECT_DOUBLE_EQ(by_cut["15"]["std_deg"].get<double>(),
+                   zero["methods"]["serial"]["phi_error_std_deg"].get<double>());
+  EXPECT_EQ(by_cut["0"]["ticks"], 2000);
+  long previous = 2001;
+  for (const char* cut : {"0", "1", "2", "5", "10", "15", "20"}) {
+    const long ticks = by_cut[cut]["ticks"].get<long>();
+    EXPECT_LE(ticks, previous) << cut;
+    previous = ticks;
+  }
+  EXPECT_LT(by_cut["20"]["ticks"].get<long>(), by_cut["0"]["ticks"].get<long>());
 }
 
 TEST_F(ScenarioRun, ShippedScenariosLoad) {

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "src/core/units.h"
 #include "src/math/rotation.h"
 #include "src/math/statistics.h"
@@ -131,6 +133,10 @@ void FkmMonitor::Record(const ControlTick& tick, LogRow& row) {
     const double phi =
         has_value ? kin::EulerFromRotation(sample.orientation.toRotationMatrix()).phi : NAN;
     if (has_value && phi_counted) st.phi_error_rad.Add(kin::WrapAngle(phi - phi_reference));
+    for (std::size_t cut = 0; cut < kPhiCutsDeg.size(); ++cut) {
+      if (has_value && truth_euler.theta >= kPhiCutsDeg[cut] * kin::kDegToRad)
+        st.phi_error_by_cut_rad[cut].Add(kin::WrapAngle(phi - phi_reference));
+    }
     if (has_value)
       st.error_rad.Add(error);
     else
@@ -190,6 +196,16 @@ void FkmMonitor::Summarize(SummaryWriter& summary) const {
     summary.Number("phi_error_mean_deg", phi_mean * kin::kRadToDeg);
     summary.Number("phi_error_std_deg", phi_std * kin::kRadToDeg);
     summary.Integer("phi_ticks", st.phi_error_rad.count());
+    summary.BeginObject("phi_error_by_min_theta_deg");
+    for (std::size_t c = 0; c < kPhiCutsDeg.size(); ++c) {
+      const kin::RunningStats& by_cut = st.phi_error_by_cut_rad[c];
+      summary.BeginObject(fmt::format("{:g}", kPhiCutsDeg[c]));
+      summary.Number("mean_deg", by_cut.mean() * kin::kRadToDeg);
+      summary.Number("std_deg", by_cut.std() * kin::kRadToDeg);
+      summary.Integer("ticks", by_cut.count());
+      summary.EndObject();
+    }
+    summary.EndObject();
     if (options_.methods[i] == kin::FkmMethod::kFused) {
       // Its own covariance against its error: 3 on average when honest (ticks are not
       // independent: a run's mean is not a Monte Carlo's).

@@ -10,6 +10,7 @@
 // docs/outputs.md.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -71,11 +72,18 @@ class FkmMonitor : public Controller {
   const std::vector<FkmSample>& latest() const { return latest_; }
 
  private:
+  // The cuts on theta (deg) phi's figures are also given for (summary.json
+  // methods.<m>.phi_error_by_min_theta_deg): phi is undefined at theta = 0 and its error grows
+  // as cot(theta) towards it, so the figures depend on the cut.
+  static constexpr std::array<double, 7> kPhiCutsDeg = {0.0, 1.0, 2.0, 5.0, 10.0, 15.0, 20.0};
+
   // Error statistics of one method over the run.
   struct Stats {
     kin::RunningStats error_rad;      // the ticks it answered
     kin::RunningStats phi_error_rad;  // the ticks phi counts (theta >= phi_min_theta)
-    kin::RunningStats nees;           // fused: its error against its own covariance
+    // The same for each cut of kPhiCutsDeg, so that no one cut is a hidden choice.
+    std::array<kin::RunningStats, 7> phi_error_by_cut_rad;
+    kin::RunningStats nees;  // fused: its error against its own covariance
     long failures = 0, near_singular = 0, ambiguous = 0, fallbacks = 0;
     std::vector<double> solve_ns;
   };
