@@ -17,8 +17,8 @@ namespace spmtwin::io {
 namespace {
 
 const std::vector<std::string> kMonteCarloColumns = {
-    "scenario", "first_seed",   "seeds",       "shards",        "seed",          "method",
-    "status",   "phi_mean_rad", "phi_std_rad", "rms_error_rad", "max_error_rad", "failures"};
+    "scenario",     "first_seed",  "seeds",         "shards",        "seed",     "method", "status",
+    "phi_mean_rad", "phi_std_rad", "rms_error_rad", "max_error_rad", "failures", "draws"};
 
 void WriteRows(OutputFile& file, const MonteCarloCampaign& campaign,
                const std::vector<MonteCarloRow>& rows) {
@@ -30,6 +30,7 @@ void WriteRows(OutputFile& file, const MonteCarloCampaign& campaign,
         .Integer(campaign.shards);
     csv.Integer(r.seed).Text(r.method).Text(r.status).Number(r.phi_mean_rad).Number(r.phi_std_rad);
     csv.Number(r.rms_error_rad).Number(r.max_error_rad).Number(r.failures);
+    csv.Text(campaign.draws);
     csv.EndRow();
   }
   file.Flush();
@@ -77,17 +78,25 @@ struct MonteCarloColumns {
         phi_std(csv.RequireColumn("phi_std_rad")),
         rms(csv.RequireColumn("rms_error_rad")),
         max(csv.RequireColumn("max_error_rad")),
-        failures(csv.RequireColumn("failures")) {}
+        failures(csv.RequireColumn("failures")),
+        draws(csv.Column("draws")) {}
   int scenario, first_seed, seeds, shards, seed, method, status, phi_mean, phi_std, rms, max,
-      failures;
+      failures, draws;  // draws: -1 in a file written before the column
 };
 
-MonteCarloCampaign ReadCampaign(const CsvReader& csv, const MonteCarloColumns& c) {
+MonteCarloCampaign ReadCampaign(const CsvReader& csv, const MonteCarloColumns& c,
+                                const std::string& path) {
   MonteCarloCampaign campaign;
   campaign.scenario = csv.Text(c.scenario);
   campaign.first_seed = static_cast<std::uint32_t>(csv.Integer(c.first_seed, 0, 4294967295LL));
   campaign.seeds = static_cast<int>(csv.Integer(c.seeds, 1, 1000000));
   campaign.shards = static_cast<int>(csv.Integer(c.shards, 1, 1000000));
+  if (c.draws >= 0) {
+    campaign.draws = csv.Text(c.draws);
+    if (campaign.draws != "both" && campaign.draws != "trial")
+      throw InputError(Located(path, csv.line(), c.draws + 1,
+                               fmt::format("draws: '{}' is not both or trial", campaign.draws)));
+  }
   return campaign;
 }
 
@@ -137,16 +146,17 @@ MonteCarloTable ReadMonteCarloRows(const std::vector<std::string>& files) {
       const auto fail = [&](const std::string& what) {
         throw InputError(Located(path, csv.line(), 0, what));
       };
-      const MonteCarloCampaign campaign = ReadCampaign(csv, columns);
+      const MonteCarloCampaign campaign = ReadCampaign(csv, columns, path);
       if (first) table.campaign = campaign;
       first = false;
       if (!(campaign == table.campaign)) {
         fail(fmt::format(
-            "a row of another campaign (scenario '{}', seeds {} from {}, {} shards) among rows of "
-            "scenario '{}', seeds {} from {}, {} shards: these shards do not merge",
-            campaign.scenario, campaign.seeds, campaign.first_seed, campaign.shards,
+            "a row of another campaign (scenario '{}', seeds {} from {}, {} shards, draws {}) "
+            "among rows of scenario '{}', seeds {} from {}, {} shards, draws {}: these shards do "
+            "not merge",
+            campaign.scenario, campaign.seeds, campaign.first_seed, campaign.shards, campaign.draws,
             table.campaign.scenario, table.campaign.seeds, table.campaign.first_seed,
-            table.campaign.shards));
+            table.campaign.shards, table.campaign.draws));
       }
       const MonteCarloRow r = ReadRow(csv, columns, campaign, fail);
       if (!seen.insert({r.seed, r.method}).second)

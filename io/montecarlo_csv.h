@@ -22,6 +22,10 @@ struct MonteCarloCampaign {
   std::uint32_t first_seed = 1;
   int seeds = 0;
   int shards = 1;
+  // What each seed draws again: "both" (the device and the trial) or "trial" (the
+  // scenario's device held: spmtwin montecarlo --hold-device). A file without the column
+  // is "both".
+  std::string draws = "both";
   bool operator==(const MonteCarloCampaign&) const = default;
 };
 

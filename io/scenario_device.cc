@@ -46,6 +46,7 @@ DeviceSpec LoadDevice(YamlMap& map, const std::string& scenario_path,
   } else {
     map.Allow("tolerances");
   }
+  spec.seed_given = map.Has("seed");
   spec.seed = map.Seed("seed", 1);
   map.Finish();
   return spec;

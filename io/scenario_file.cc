@@ -175,6 +175,8 @@ Scenario LoadScenarioYaml(const YAML::Node& document, const std::string& path) {
     s.video = LoadVideo(video, s.control_rate_hz);
   }
   LoadSensorSections(file, s);
+  // A device seed the file gives draws the whole device, its sensors' part included.
+  if (s.device.seed_given) s.sensors.device_seed = s.device.seed;
   s.output_dir = file.String("output", "out/" + s.name);
   file.Finish();
   return s;

@@ -74,7 +74,10 @@ struct DeviceSpec {
   std::string as_built_path;              // "" : no file
   kin::AsBuiltErrors errors;              // the as-built file's
   kin::AsBuiltTolerances tolerances;      // any > 0: a device drawn per seed instead
+  // The device's seed: its as-built draw; when the file gives it (seed_given), the sensors'
+  // device draws and bench procedures too (sensors.device_seed), apart from the trial's.
   std::uint32_t seed = 1;
+  bool seed_given = false;
   bool drawn() const {
     return tolerances.angle_std_rad > 0.0 || tolerances.axis_offset_std_m > 0.0 ||
            tolerances.leg_A_length_std_m > 0.0;

@@ -92,7 +92,8 @@ class ShardRun {
         output_dir_(output_dir),
         progress_(progress),
         methods_(sim::FkmMethodsOf(scenario)),
-        campaign_{scenario.name, plan.first_seed, plan.seeds, plan.shards},
+        campaign_{scenario.name, plan.first_seed, plan.seeds, plan.shards,
+                  plan.hold_device ? "trial" : "both"},
         file_(
             (fs::path(output_dir) / fmt::format("montecarlo_{}_of_{}.csv", plan.shard, plan.shards))
                 .string()) {
@@ -141,11 +142,11 @@ class ShardRun {
   void LoadFinished() {
     const io::MonteCarloTable previous = io::ReadMonteCarloRows({file_});
     if (!previous.rows.empty() && !(previous.campaign == campaign_)) {
-      throw io::InputError(
-          fmt::format("{}: --resume: the file holds another campaign (scenario '{}', {} seeds "
-                      "from {}, {} shards)",
-                      file_, previous.campaign.scenario, previous.campaign.seeds,
-                      previous.campaign.first_seed, previous.campaign.shards));
+      throw io::InputError(fmt::format(
+          "{}: --resume: the file holds another campaign (scenario '{}', {} seeds "
+          "from {}, {} shards, draws {})",
+          file_, previous.campaign.scenario, previous.campaign.seeds, previous.campaign.first_seed,
+          previous.campaign.shards, previous.campaign.draws));
     }
     // A seed is done when each method has its row and the run ended ok; a failed seed's rows
     // are dropped from the file and the seed runs again.
@@ -168,7 +169,9 @@ class ShardRun {
          k = next_++) {
       sim::RunSummary summary;
       try {
-        const io::Scenario seeded = sim::WithSeed(scenario_, seeds_[k]);
+        const io::Scenario seeded =
+            sim::WithSeed(scenario_, seeds_[k],
+                          plan_.hold_device ? sim::SeedDraws::kTrial : sim::SeedDraws::kBoth);
         const sim::RunOptions options{
             .write_log = false, .snapshots = false, .overwrite = true, .models = &models_};
         summary = sim::RunScenario(
@@ -312,6 +315,7 @@ std::string MergeMonteCarlo(const io::MonteCarloTable& table) {
   nlohmann::ordered_json j;
   j["scenario"] = table.campaign.scenario;
   j["seeds"] = seeds.size();
+  j["draws"] = table.campaign.draws;  // both: a device per seed; trial: one device held
   j["interval"] = "95 % interval of the mean over seeds: mean +- t(0.975, n - 1) std / sqrt(n)";
   for (const auto& [method, figures] : values) {
     nlohmann::ordered_json m;

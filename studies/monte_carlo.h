@@ -24,6 +24,9 @@ struct MonteCarloPlan {
   int shards = 1;          // ... of this many
   bool resume = false;     // keep the seeds a previous, interrupted run of this shard finished
   bool overwrite = false;  // replace a previous campaign's files in the folder
+  // The scenario's device held (its as-built errors, sensor errors, fixture error and bench
+  // procedures as the file draws them), only the trial (hand, noise) drawn per seed.
+  bool hold_device = false;
 };
 
 // Runs this shard's seeds (no logs, no snapshots) into `<output_dir>/seed_<seed>/` and

@@ -306,6 +306,23 @@ TEST_F(ScenarioRun, ADeviceAsBuiltIsSimulatedWhileTheSolversKeepTheNominalGeomet
                                                 hand));
   EXPECT_EQ(drawn.device.Errors().B.alpha_rad, WithSeed(drawn, 1).device.Errors().B.alpha_rad);
   EXPECT_NE(drawn.device.Errors().B.alpha_rad, WithSeed(drawn, 2).device.Errors().B.alpha_rad);
+  // The device held, the trial drawn: the same as-built errors and sensors' device seed for
+  // every seed, another noise seed.
+  const Scenario held = WithSeed(drawn, 2, SeedDraws::kTrial);
+  EXPECT_EQ(held.device.Errors().B.alpha_rad, drawn.device.Errors().B.alpha_rad);
+  EXPECT_EQ(held.sensors.DeviceSeed(), drawn.sensors.DeviceSeed());
+  EXPECT_EQ(held.sensors.seed, 2u);
+  // A device seed in the file draws the sensors' device part too, apart from their seed.
+  const Scenario seeded = LoadScenario(Write(dir, "seeded.yaml",
+                                             "duration_s: 2\nsensors: {preset: realistic, seed: "
+                                             "4}\ndevice: {seed: 9, tolerances: "
+                                             "{link_angle_std_deg: 0.1}}\n" +
+                                                 hand));
+  EXPECT_EQ(seeded.sensors.seed, 4u);
+  EXPECT_EQ(seeded.sensors.DeviceSeed(), 9u);
+  EXPECT_EQ(WithSeed(seeded, 5).sensors.DeviceSeed(), 5u);  // both drawn again
+  EXPECT_EQ(WithSeed(seeded, 5, SeedDraws::kTrial).sensors.DeviceSeed(), 9u);
+  EXPECT_EQ(WithSeed(seeded, 5, SeedDraws::kTrial).device.seed, 9u);
 }
 
 // phi against zero (the paper's pinned measure) is the computed phi itself; the cut in

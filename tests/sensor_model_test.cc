@@ -3,7 +3,9 @@
 #include "src/sensors/sensor_model.h"
 
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <optional>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -225,6 +227,43 @@ TEST(SensorModel, TheDevicesDrawsLeaveTheNoiseUnchanged) {
     EXPECT_NEAR(difference, first_difference, 1e-15) << "tick " << tick;
   }
   EXPECT_GT(std::abs(first_difference), 1e-6);
+}
+
+// Device and trial apart: a held device seed keeps the device (its offsets, its calibration
+// on the bench) whatever the trial's seed, which draws the noise alone; without one, one
+// seed draws both, as before (StartTrial changes nothing).
+TEST(SensorModel, AHeldDeviceSeedKeepsTheDeviceAndTheTrialDrawsTheNoise) {
+  MasterSensorSpec spec;
+  for (JointSensorSpec& j : spec.joints) {
+    j.noise_std_rad = 0.03 * kDeg;
+    j.residual_offset_std_rad = 0.05 * kDeg;
+  }
+  const auto model_of = [&](std::uint32_t trial, std::optional<std::uint32_t> device) {
+    MasterSensorSpec s = spec;
+    s.seed = trial;
+    s.device_seed = device;
+    auto model = std::make_unique<MasterSensorModel>(s);
+    model->Calibrate(AllAt(0.1), AllAt(0.1), 10);  // the bench: the device's noise
+    model->StartTrial();
+    return model;
+  };
+  const auto mean_reading = [](MasterSensorModel& model) {
+    double sum = 0.0;
+    for (int tick = 0; tick < 4000; ++tick) sum += model.Read(AllAt(0.1)).leg_B.theta2;
+    return sum / 4000.0;
+  };
+  const auto a = model_of(1, 7), b = model_of(2, 7), other = model_of(1, 8);
+  // The same device: the same calibrated offset; another trial: other noise.
+  EXPECT_NE(a->Read(AllAt(0.1)).leg_B.theta2, b->Read(AllAt(0.1)).leg_B.theta2);
+  const double noise_of_mean = 0.03 * kDeg / std::sqrt(4000.0);
+  EXPECT_NEAR(mean_reading(*a), mean_reading(*b), 6.0 * noise_of_mean);
+  // Another device: another offset, far beyond the noise of the mean.
+  EXPECT_GT(std::abs(mean_reading(*other) - mean_reading(*a)), 20.0 * noise_of_mean);
+  // No device seed: the trial's seed draws it all, one stream (StartTrial a no-op), the
+  // same readings as a device seed equal to it.
+  const auto plain = model_of(3, std::nullopt), same = model_of(3, 3);
+  for (int tick = 0; tick < 20; ++tick)
+    EXPECT_EQ(plain->Read(AllAt(0.1)).leg_B.theta2, same->Read(AllAt(0.1)).leg_B.theta2);
 }
 
 }  // namespace

@@ -56,7 +56,7 @@ int DefaultJobs() {
 }
 
 struct MonteCarloOptions {
-  bool resume = false, overwrite = false;
+  bool resume = false, overwrite = false, hold_device = false;
   std::string scenario, shard = "0/1", out;
   int seeds = 10, jobs = DefaultJobs();
   std::uint32_t first_seed = 1;
@@ -97,6 +97,7 @@ int RunMonteCarloCommand(const MonteCarloOptions& o) {
   plan.jobs = o.jobs;
   plan.resume = o.resume;
   plan.overwrite = o.overwrite;
+  plan.hold_device = o.hold_device;
   std::tie(plan.shard, plan.shards) = ParseShard(o.shard);
   const io::Scenario scenario = io::LoadScenarioFile(o.scenario);  // its twin: RunMonteCarlo's
   const std::string out = o.out.empty() ? scenario.output_dir + "_montecarlo" : o.out;
@@ -308,6 +309,10 @@ void AddMonteCarloCommand(CLI::App& app, int& exit_code) {
                        "are not run again");
   montecarlo->add_flag("--overwrite", mc->overwrite,
                        "Replace a previous campaign's files in the folder");
+  montecarlo->add_flag("--hold-device", mc->hold_device,
+                       "One device for every seed (the scenario's: its as-built, sensor and "
+                       "fixture errors and bench procedures); each seed draws the trial only "
+                       "(hand, noise)");
   montecarlo->callback(
       [mc, &exit_code] { exit_code = Guarded([&] { return RunMonteCarloCommand(*mc); }); });
 }

@@ -7,7 +7,7 @@
 
 namespace spmtwin::sim {
 
-io::Scenario WithSeed(const io::Scenario& scenario, std::uint32_t seed) {
+io::Scenario WithSeed(const io::Scenario& scenario, std::uint32_t seed, SeedDraws draws) {
   io::Scenario s = scenario;
   if (s.random_hand.enabled) {
     s.random_hand.seed = seed;
@@ -17,7 +17,13 @@ io::Scenario WithSeed(const io::Scenario& scenario, std::uint32_t seed) {
       throw io::InputError(fmt::format("{}: hand with seed {}: {}", s.source, seed, *problem));
     }
   }
+  if (draws == SeedDraws::kTrial) {
+    s.sensors.device_seed = scenario.sensors.DeviceSeed();  // the device as the file has it
+    s.sensors.seed = seed;
+    return s;
+  }
   s.sensors.seed = seed;
+  if (s.sensors.device_seed) s.sensors.device_seed = seed;
   s.device.seed = seed;
   return s;
 }

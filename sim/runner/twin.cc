@@ -272,7 +272,8 @@ std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenari
   auto model = std::make_unique<kin::MasterSensorModel>(scenario.sensors);
   double fixture_error_rad = 0.0;
   if (scenario.calibration.enabled) {
-    const Eigen::Vector3d error = kin::FixtureErrorFor(scenario.calibration, scenario.sensors.seed);
+    const Eigen::Vector3d error =
+        kin::FixtureErrorFor(scenario.calibration, scenario.sensors.DeviceSeed());
     if (!kin::CalibrateOnBench(*model, device_, scenario.calibration, error)) {
       throw io::InputError(scenario.source + ": calibration: the reference pose is unreachable");
     }
@@ -282,8 +283,8 @@ std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenari
   auto stage = std::make_unique<MasterSensorStage>(*master_, std::move(model), fixture_error_rad);
   if (scenario.identification
           .enabled) {  // the bench procedure, then its correction on every reading
-    const kin::IdentificationResult result =
-        kin::IdentifyOnBench(sensors, device_, scenario.identification, scenario.sensors.seed);
+    const kin::IdentificationResult result = kin::IdentifyOnBench(
+        sensors, device_, scenario.identification, scenario.sensors.DeviceSeed());
     if (result.status != kin::SolveStatus::kOk) {
       throw io::InputError(
           fmt::format("{}: calibration.identification: {}", scenario.source, result.message));
@@ -298,6 +299,7 @@ std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenari
           scenario.source, error.what()));
     }
   }
+  sensors.StartTrial();  // the bench is the device's; the run's noise is the trial's
   return stage;
 }
 

@@ -31,8 +31,9 @@ MasterSensorSpec RealisticMasterSensors(std::uint32_t seed) {
   return spec;
 }
 
-MasterSensorModel::MasterSensorModel(const MasterSensorSpec& spec) : spec_(spec), rng_(spec.seed) {
-  std::mt19937_64 device(0x2545f4914f6cdd1dULL ^ spec.seed);
+MasterSensorModel::MasterSensorModel(const MasterSensorSpec& spec)
+    : spec_(spec), rng_(spec.DeviceSeed()) {
+  std::mt19937_64 device(0x2545f4914f6cdd1dULL ^ spec.DeviceSeed());
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   std::normal_distribution<double> normal(0.0, 1.0);
   for (std::size_t i = 0; i < kMasterJointCount; ++i) {
@@ -46,6 +47,12 @@ MasterSensorModel::MasterSensorModel(const MasterSensorSpec& spec) : spec_(spec)
     residual_offset_[i] = s.residual_offset_rad + s.residual_offset_std_rad * offset;
     play_at_fixture_[i] = s.backlash_rad * play;
   }
+}
+
+void MasterSensorModel::StartTrial() {
+  if (spec_.DeviceSeed() == spec_.seed) return;
+  rng_.seed(spec_.seed);
+  normal_.reset();
 }
 
 double MasterSensorModel::Shaft(std::size_t i, double theta) {

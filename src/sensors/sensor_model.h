@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <random>
 
 #include <Eigen/Core>
@@ -48,7 +49,14 @@ struct JointSensorSpec {
 // The sensors of the master's joints, in the order of MasterJoint.
 struct MasterSensorSpec {
   std::array<JointSensorSpec, kMasterJointCount> joints{};
+  // The trial's seed: the readings' noise.
   std::uint32_t seed = 1;
+  // The device's seed, when it is held apart from the trial's: what a device of this kind
+  // has once built (each sensor's residual offset, harmonic phase, play at the fixture) and
+  // the noise of its bench procedures (calibration, identification). Unset: `seed` draws it
+  // all, one stream as before.
+  std::optional<std::uint32_t> device_seed;
+  std::uint32_t DeviceSeed() const { return device_seed.value_or(seed); }
   JointSensorSpec& operator[](MasterJoint joint) { return joints[Index(joint)]; }
   const JointSensorSpec& operator[](MasterJoint joint) const { return joints[Index(joint)]; }
 };
@@ -58,9 +66,9 @@ struct MasterSensorSpec {
 // calibration, harmonic, play, delay).
 double ReadingStd(const JointSensorSpec& spec);
 
-// The sensors a device of this kind would have (docs/calibration.md, "The sensors section"): 17-bit-class optical
-// encoders behind the base motors (theta1A, theta1B, theta1C: 2^17 counts/rev after the
-// capstan, noise 0.002 deg); small 12-bit magnetic encoders on the passive joints (4096
+// The sensors a device of this kind would have (docs/calibration.md, "The sensors section"):
+// 17-bit-class optical encoders behind the base motors (theta1A, theta1B, theta1C: 2^17 counts/rev
+// after the capstan, noise 0.002 deg); small 12-bit magnetic encoders on the passive joints (4096
 // counts/rev, noise 0.03 deg), no delay. Biases are set by the calibration scenario.
 MasterSensorSpec RealisticMasterSensors(std::uint32_t seed);
 
@@ -89,6 +97,10 @@ class MasterSensorModel {
 
   const MasterSensorSpec& spec() const { return spec_; }
   bool calibrated() const { return calibrated_; }
+
+  // After the bench procedures: the readings' noise from here on is the trial's (`seed`)
+  // when the device's seed is another; with one seed for both, the stream goes on.
+  void StartTrial();
 
  private:
   // Q(shaft + bias + harmonic + noise) for sensor i, its shaft at `shaft`.
