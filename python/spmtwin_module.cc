@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -36,6 +37,7 @@
 #include "io/geometry_file.h"
 #include "io/identified_file.h"
 #include "io/input_error.h"
+#include "io/number_text.h"
 #include "sim/control_loop.h"
 #include "sim/runner/scenario_runner.h"
 #include "sim/runner/stepped_twin.h"
@@ -78,10 +80,10 @@ Array Matrix(const py::object& object, const char* name, py::ssize_t columns) {
   if (array.dtype().kind() != 'f' && array.dtype().kind() != 'i')
     throw py::value_error(std::string(name) + ": expected a numeric (float) array, got dtype " +
                           std::string(py::str(array.dtype())));
-  const Array a = Array::ensure(array);
-  if (a.ndim() != 2 || a.shape(1) != columns)
+  if (array.ndim() != 2 || array.shape(1) != columns)
     throw py::value_error(std::string(name) + ": expected an N x " + std::to_string(columns) +
-                          " array");
+                          " array, got shape " + std::string(py::str(array.attr("shape"))));
+  const Array a = Converted(array);
   const double* data = a.data();
   for (py::ssize_t i = 0; i < a.size(); ++i) {
     if (!std::isfinite(data[i]))
@@ -259,17 +261,13 @@ py::dict LoadLog(const std::string& path) {
     std::vector<double> numbers;
     bool numeric = true;
     for (const std::string& text : cells[c]) {
-      if (text == "nan") {
-        numbers.push_back(NAN);
-        continue;
-      }
-      char* end = nullptr;
-      const double value = std::strtod(text.c_str(), &end);
-      if (text.empty() || end != text.c_str() + text.size()) {
+      // The files' one number reader: "nan" for a missing value, else a plain number.
+      const std::optional<double> value = spmtwin::io::ParseNumberOrNan(text);
+      if (!value) {
         numeric = false;
         break;
       }
-      numbers.push_back(value);
+      numbers.push_back(*value);
     }
     if (numeric) {
       Array array(static_cast<py::ssize_t>(numbers.size()));
@@ -331,12 +329,12 @@ class PyTwin {
       const py::array array = py::array::ensure(ctrl);
       if (!array || (array.dtype().kind() != 'f' && array.dtype().kind() != 'i'))
         throw py::value_error("ctrl: expected numbers (a float array)");
-      const Array a = Array::ensure(array);
-      if (a.ndim() != 1 || a.shape(0) != nu) {
+      if (array.ndim() != 1 || array.shape(0) != nu) {
         throw py::value_error("ctrl: expected " + std::to_string(nu) +
                               " values (one per actuator, twin.actuators), got shape " +
                               std::string(py::str(array.attr("shape"))));
       }
+      const Array a = Converted(array);
       for (int i = 0; i < nu; ++i) {
         values[static_cast<std::size_t>(i)] = a.at(i);
         if (!std::isfinite(a.at(i)))
@@ -370,21 +368,25 @@ class PyTwin {
 
 }  // namespace
 
-PYBIND11_MODULE(spmtwin, m) {
-  m.doc() = "spmtwin: the special SPM master's kinematics and the MuJoCo twin (angles in rad)";
+namespace {
+
+// spmtwin.JOINTS and spmtwin.STATUS: the joint columns' names and every solve status's name,
+// in the order of the codes the calls return (the library's own list, kAllSolveStatuses).
+void AddNames(py::module_& m) {
   py::list joints;
   for (const char* name : spmtwin::kin::kMasterJointColumns) joints.append(name);
   m.attr("JOINTS") = joints;
-  py::list names;  // in the order of the codes the calls return
-  for (spmtwin::kin::SolveStatus status :
-       {spmtwin::kin::SolveStatus::kOk, spmtwin::kin::SolveStatus::kLimited,
-        spmtwin::kin::SolveStatus::kNearSingular, spmtwin::kin::SolveStatus::kNoRealRoot,
-        spmtwin::kin::SolveStatus::kUnreachable, spmtwin::kin::SolveStatus::kInvalidInput}) {
+  py::list names;
+  for (spmtwin::kin::SolveStatus status : spmtwin::kin::kAllSolveStatuses) {
     if (static_cast<py::ssize_t>(status) != py::len(names))
       throw std::logic_error("spmtwin: the status codes are not 0, 1, 2, ...");
     names.append(std::string(spmtwin::kin::ToString(status)));
   }
   m.attr("STATUS") = names;
+}
+
+// spmtwin.Geometry and the kinematics over arrays: ikm, fkm, jacobian.
+void AddKinematics(py::module_& m) {
   py::class_<PyGeometry>(m, "Geometry", "The master's geometry (validated)")
       .def(py::init([] { return MakeGeometry(MasterGeometry::Default()); }), "The default device")
       .def_static("from_file", &GeometryFromFile, py::arg("path"),
@@ -414,9 +416,10 @@ PYBIND11_MODULE(spmtwin, m) {
   m.def("jacobian", &Jacobian, py::arg("geometry"), py::arg("quaternions"),
         "J = A^-1 B (omega = J thetadot) and the dexterity at N orientations -> (N x 3 x 3, N, "
         "statuses)");
-  m.def(
-      "load_log", &LoadLog, py::arg("path"),
-      "A run's log.csv as a dict: each numeric column a float64 array, text columns lists of str");
+}
+
+// spmtwin.Twin: a scenario's twin stepped from Python.
+void AddTwin(py::module_& m) {
   py::class_<PyTwin>(m, "Twin",
                      "A scenario's twin one control tick at a time, for controllers written in "
                      "Python. It pauses at each control tick after the scenario's own "
@@ -457,10 +460,27 @@ PYBIND11_MODULE(spmtwin, m) {
       .def_property_readonly(
           "ctrl", [](const PyTwin& t) { return Copy(t.twin().data()->ctrl, t.twin().model()->nu); },
           "What the scenario's controllers set at this tick (before step adds yours)");
+}
+
+// Whole runs and their files: run_scenario, load_log.
+void AddRuns(py::module_& m) {
   m.def("run_scenario", &RunScenario, py::arg("path"), py::arg("out") = "",
         py::arg("settings") = py::dict(),
         "Runs a scenario file (outputs in `out`, default the scenario's); returns summary.json as "
         "a dict. `settings`: {key path: value} on top of the file, as `spmtwin run --set` (e.g. "
         "{'tissue.stiffness_N_per_m': 2000, 'controllers[1].params.passivity': {'method': "
         "'wave'}}); ValueError for a bad one");
+  m.def(
+      "load_log", &LoadLog, py::arg("path"),
+      "A run's log.csv as a dict: each numeric column a float64 array, text columns lists of str");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(spmtwin, m) {
+  m.doc() = "spmtwin: the special SPM master's kinematics and the MuJoCo twin (angles in rad)";
+  AddNames(m);
+  AddKinematics(m);
+  AddTwin(m);
+  AddRuns(m);
 }

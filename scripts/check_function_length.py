@@ -1,9 +1,14 @@
 #!/usr/bin/env python3
 """Checks that no function of spmtwin's own code is longer than a limit (80 lines).
 
-Usage: scripts/check_function_length.py [--limit N] [--list K] [ROOT]
+Usage: scripts/check_function_length.py [--limit N] [--list K] [--allow FILE] [ROOT]
            checks the C++ files under ROOT's checked folders (default: this repository)
        scripts/check_function_length.py --self-test   shows that a long function is caught
+
+The allow-list (default ROOT/scripts/function_length_allow.txt, if it exists) names the
+functions that may stay over the limit for now, one `path:function` a line, each with a `#`
+comment saying why; blank lines and whole-line comments are ignored. An entry whose function
+is no longer over the limit (or no longer exists) is an error too: the list only shrinks.
 
 A function's length is the number of lines from the first line of its declaration (its
 return type, or its template line) to its closing brace, both included, as an editor shows
@@ -163,6 +168,55 @@ def measure(root):
     return sorted(rows, reverse=True)
 
 
+def read_allow_list(path):
+    """{"path:function": line number} from an allow-list file; ValueError for an entry without
+    its reason."""
+    entries = {}
+    with open(path, encoding="utf-8") as f:
+        for number, line in enumerate(f, 1):
+            text = line.strip()
+            if not text or text.startswith("#"):
+                continue
+            entry, _, reason = text.partition("#")
+            entry = entry.strip()
+            if not reason.strip() or ":" not in entry:
+                raise ValueError(f"{path}:{number}: expected `path:function  # why`, got: {text}")
+            entries[entry] = number
+    return entries
+
+
+def check(root, limit, listed, allow_path):
+    """Prints the report; 1 when a function is over `limit` and not allowed, or an allowed
+    one no longer needs to be."""
+    allowed = read_allow_list(allow_path) if allow_path else {}
+    rows = measure(root)
+    for length, rel, line, name in rows[:listed]:
+        print(f"{length:5d}  {rel}:{line}: {name}")
+    if listed:
+        print()
+    over = [row for row in rows if row[0] > limit]
+    failing = [row for row in over if f"{row[1]}:{row[3]}" not in allowed]
+    still_needed = {f"{rel}:{name}" for _, rel, _, name in over}
+    stale = [entry for entry in allowed if entry not in still_needed]
+    for length, rel, line, name in over:
+        note = "  (allowed for now)" if f"{rel}:{name}" in allowed else ""
+        print(f"{rel}:{line}: {name} is {length} lines (limit {limit}){note}")
+    for entry in stale:
+        print(f"{allow_path}:{allowed[entry]}: {entry} is no longer over {limit} lines: "
+              "remove it from the allow-list")
+    if failing or stale:
+        print(f"function length: {len(failing)} function(s) over {limit} lines"
+              + (f", {len(stale)} stale allow-list entr{'y' if len(stale) == 1 else 'ies'}"
+                 if stale else ""))
+        return 1
+    if allowed:
+        print(f"function length: no function over {limit} lines but the {len(allowed)} of the "
+              f"allow-list ({len(rows)} functions)")
+    else:
+        print(f"function length: every function within {limit} lines ({len(rows)} functions)")
+    return 0
+
+
 def self_test():
     """A function one line over the limit must be caught, one at the limit must pass, and braces
     in comments, strings, initializers, classes and lambdas must not confuse the count."""
@@ -179,23 +233,42 @@ def self_test():
         os.makedirs(os.path.join(root, "src"))
 
         def write(name, text):
-            with open(os.path.join(root, "src", name), "w", encoding="utf-8") as f:
+            path = os.path.join(root, name)
+            with open(path, "w", encoding="utf-8") as f:
                 f.write(text)
-        write("a.cc", tricky + at_limit)
+            return path
+        write("src/a.cc", tricky + at_limit)
         clean = measure(root)
-        write("b.cc", over)
+        clean_rc = check(root, LIMIT, 0, None)  # an 80-line function passes
+        write("src/b.cc", over)
         dirty = measure(root)
+        dirty_rc = check(root, LIMIT, 0, None)  # an 81-line one fails
+        allow = write("allow.txt", "# why\nsrc/b.cc:Over  # the self-test's long function\n")
+        allowed_rc = check(root, LIMIT, 0, allow)  # unless allowed
+        os.remove(os.path.join(root, "src", "b.cc"))
+        stale_rc = check(root, LIMIT, 0, allow)  # and an allowance no longer needed fails
+        bare = write("bare.txt", "src/b.cc:Over\n")
+        try:
+            check(root, LIMIT, 0, bare)
+            bare_refused = False
+        except ValueError:
+            bare_refused = True  # an entry must say why
     lengths = {name: length for length, _, _, name in clean}
-    ok = (lengths == {"AtLimit": LIMIT, "f": 1, "S::S": 8}
-          and [r for r in dirty if r[0] > LIMIT] == [(LIMIT + 1, "src/b.cc", 1, "Over")])
-    print("self-test:", "ok" if ok else f"FAILED: clean {clean}, dirty {[r for r in dirty if r[0] > LIMIT]}")
-    return 0 if ok else 1
+    results = {"lengths": lengths == {"AtLimit": LIMIT, "f": 1, "S::S": 8},
+               "over": [r for r in dirty if r[0] > LIMIT] == [(LIMIT + 1, "src/b.cc", 1, "Over")],
+               "80 lines pass": clean_rc == 0, "81 lines fail": dirty_rc == 1,
+               "allowed passes": allowed_rc == 0, "stale entry fails": stale_rc == 1,
+               "entry without a reason refused": bare_refused}
+    failed = [name for name, ok in results.items() if not ok]
+    print("self-test:", "ok" if not failed else f"FAILED: {', '.join(failed)}; clean {clean}")
+    return 0 if not failed else 1
 
 
 def main(argv):
     if argv == ["--self-test"]:
         return self_test()
     limit, listed, root = LIMIT, 0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+    allow_path = None
     args = list(argv)
     while args:
         arg = args.pop(0)
@@ -203,19 +276,18 @@ def main(argv):
             limit = int(args.pop(0))
         elif arg == "--list":
             listed = int(args.pop(0))
+        elif arg == "--allow":
+            allow_path = args.pop(0)
         else:
             root = arg
-    rows = measure(root)
-    for length, rel, line, name in rows[:listed]:
-        print(f"{length:5d}  {rel}:{line}: {name}")
-    over = [row for row in rows if row[0] > limit]
-    if listed:
-        print()
-    for length, rel, line, name in over:
-        print(f"{rel}:{line}: {name} is {length} lines (limit {limit})")
-    print(f"function length: {len(over)} function(s) over {limit} lines" if over
-          else f"function length: every function within {limit} lines ({len(rows)} functions)")
-    return 1 if over else 0
+    if allow_path is None:
+        default = os.path.normpath(os.path.join(root, "scripts", "function_length_allow.txt"))
+        allow_path = default if os.path.exists(default) else None
+    try:
+        return check(root, limit, listed, allow_path)
+    except ValueError as error:
+        print(f"function length: {error}")
+        return 1
 
 
 if __name__ == "__main__":

@@ -317,9 +317,7 @@ int RunIk(const IkCommandOptions& options) {
   return 0;
 }
 
-}  // namespace
-
-void AddKinematicsCommands(CLI::App& app, int& exit_code) {
+void AddFkmCommand(CLI::App& app, int& exit_code) {
   auto fkm_options = std::make_shared<FkmCommandOptions>();
   CLI::App* fkm = app.add_subcommand(
       "fkm",
@@ -357,7 +355,9 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
   fkm->add_option("--out", fkm_options->out, "Output CSV (default: standard output)");
   fkm->callback(
       [fkm_options, &exit_code] { exit_code = Guarded([&] { return RunFkm(*fkm_options); }); });
+}
 
+void AddCalibrateCommand(CLI::App& app, int& exit_code) {
   auto calibrate_options = std::make_shared<CalibrateCommandOptions>();
   CLI::App* calibrate = app.add_subcommand(
       "calibrate",
@@ -401,7 +401,9 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
   calibrate->callback([calibrate_options, &exit_code] {
     exit_code = Guarded([&] { return RunCalibrate(*calibrate_options); });
   });
+}
 
+void AddIkCommand(CLI::App& app, int& exit_code) {
   auto ik_options = std::make_shared<IkCommandOptions>();
   CLI::App* ik = app.add_subcommand(
       "ik",
@@ -417,6 +419,14 @@ void AddKinematicsCommands(CLI::App& app, int& exit_code) {
   ik->add_option("--out", ik_options->out, "Output CSV (default: standard output)");
   ik->callback(
       [ik_options, &exit_code] { exit_code = Guarded([&] { return RunIk(*ik_options); }); });
+}
+
+}  // namespace
+
+void AddKinematicsCommands(CLI::App& app, int& exit_code) {
+  AddFkmCommand(app, exit_code);
+  AddCalibrateCommand(app, exit_code);
+  AddIkCommand(app, exit_code);
 }
 
 }  // namespace spmtwin::app

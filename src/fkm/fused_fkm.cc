@@ -262,17 +262,13 @@ bool FusedMeasurementAt(const AsBuiltDevice& model, const Eigen::Matrix3d& R_0E,
 
 namespace {
 
-// FusedFkm with each leg read through its own geometry.
-FusedFkmResult FusedFkmOn(const LegGeometries& legs, const MasterJointAngles& q,
-                          const FkmResult* seed, const FkmOptions& fkm_options,
-                          const FusedFkmOptions& options) {
-  FusedFkmResult result;
-  static_cast<FkmResult&>(result) = FailedFkmResult(SolveStatus::kInvalidInput);
-  Readings readings;
+// The fused joints' readings with their weights; false when one of them is not a joint
+// reading (a NaN, an infinity).
+bool ReadFused(const MasterJointAngles& q, const FusedFkmOptions& options, Readings& readings) {
   readings.value = ToArray(q);
   for (std::size_t j = 0; j < kMasterJointCount; ++j) {
     if (!IsFused(options, j)) continue;
-    if (!IsJointReading(readings.value[j])) return result;  // kInvalidInput
+    if (!IsJointReading(readings.value[j])) return false;
     const double s = options.reading_std_rad[j];
     readings.weight[j] = 1.0 / (s * s);
     const SinCosValue trig = SinCos(readings.value[j]);
@@ -280,9 +276,92 @@ FusedFkmResult FusedFkmOn(const LegGeometries& legs, const MasterJointAngles& q,
     readings.cos_q[j] = trig.cos;
     readings.index[static_cast<std::size_t>(readings.count++)] = j;
   }
+  return true;
+}
+
+// Seed 1: leg B's (else C's) serial chain, when all of its joints are read.
+bool SerialSeed(const LegGeometries& legs, const Readings& readings, Eigen::Matrix3d& R0) {
+  for (Leg leg : {Leg::kB, Leg::kC}) {
+    const J first = leg == Leg::kB ? J::k1B : J::k1C;
+    if (!LegFullyUsed(readings.weight, first)) continue;
+    const std::size_t i = Index(first);
+    const FkmResult serial =
+        SerialFkm(leg == Leg::kB ? legs.B : legs.C,
+                  {readings.value[i], readings.value[i + 1], readings.value[i + 2]}, leg);
+    if (!HasValue(serial.status)) return false;
+    R0 = serial.R_0E;
+    return true;
+  }
+  return false;
+}
+
+// Seed 2: the classic model on the base encoders (the nominal device's: close enough to seed
+// the model's fit).
+bool ClassicSeed(const LegGeometries& legs, const Readings& readings, const MasterJointAngles& q,
+                 const FkmOptions& fkm_options, Eigen::Matrix3d& R0) {
+  const MasterJointArray& weight = readings.weight;
+  if (weight[Index(J::k1A)] <= 0.0 || weight[Index(J::k1B)] <= 0.0 || weight[Index(J::k1C)] <= 0.0)
+    return false;
+  const ClassicFkmResult classic =
+      ClassicFkm(legs.nominal, BaseAnglesOf(q), std::nullopt, fkm_options);
+  if (!HasValue(classic.status)) return false;
+  R0 = classic.R_0E;
+  return true;
+}
+
+// The largest residual and the weighted sum of squares of a converged fit, and whether every
+// residual is within its bound.
+struct Fit {
+  bool fits = true;
+  double largest = 0.0, chi_square = 0.0;
+};
+Fit FitOf(const Solve& s, const Readings& readings, const FusedFkmOptions& options) {
+  Fit fit;
+  for (int n = 0; n < readings.count; ++n) {
+    const std::size_t j = readings.index[static_cast<std::size_t>(n)];
+    const double r = std::abs(s.residual[j]);
+    fit.largest = std::max(fit.largest, r);
+    fit.chi_square += readings.weight[j] * r * r;
+    if (r > std::max(options.max_residual_sigmas * options.reading_std_rad[j], 1e-3))
+      fit.fits = false;
+  }
+  return fit;
+}
+
+// `result` filled from an accepted fit `s` (from seed `k`).
+void Accept(const Solve& s, const Fit& fit, const Readings& readings, int k,
+            const FkmOptions& fkm_options, FusedFkmResult& result) {
+  // The information's eigenvalues: their product over the cube of their mean.
+  const double det = s.information.determinant(), mean = s.information.trace() / 3.0;
+  result.conditioning = det > 0.0 && mean > 0.0 ? det / (mean * mean * mean) : 0.0;
+  result.status = result.conditioning < fkm_options.near_singular_threshold
+                      ? SolveStatus::kNearSingular
+                      : SolveStatus::kOk;
+  result.R_0E = s.R;
+  result.covariance_rad2 = s.covariance;
+  // Leg B's angles at the answer: the readings less their residuals, where read.
+  const std::size_t b = Index(J::k1B);
+  const auto at_answer = [&](std::size_t j) {
+    return readings.weight[j] > 0.0 ? WrapAngle(readings.value[j] - s.residual[j]) : NAN;
+  };
+  result.chain_angles = {at_answer(b), at_answer(b + 1), at_answer(b + 2)};
+  result.residual = fit.largest;
+  result.chi_square = fit.chi_square;
+  result.roots = 1;
+  result.iterations = s.iterations;
+  result.fell_back = k != 0;
+}
+
+// FusedFkm with each leg read through its own geometry.
+FusedFkmResult FusedFkmOn(const LegGeometries& legs, const MasterJointAngles& q,
+                          const FkmResult* seed, const FkmOptions& fkm_options,
+                          const FusedFkmOptions& options) {
+  FusedFkmResult result;
+  static_cast<FkmResult&>(result) = FailedFkmResult(SolveStatus::kInvalidInput);
+  Readings readings;
+  if (!ReadFused(q, options, readings)) return result;  // kInvalidInput
   result.readings_used = readings.count;
   if (readings.count < 3) return result;
-  const MasterJointArray& weight = readings.weight;
 
   // The seeds, in order: the caller's, then closed forms on the device's branch (each made
   // only when the one before was rejected).
@@ -295,30 +374,8 @@ FusedFkmResult FusedFkmOn(const LegGeometries& legs, const MasterJointAngles& q,
       R0 = Eigen::Quaterniond(seed->R_0E).normalized().toRotationMatrix();
       return true;
     }
-    if (k == 1) {  // leg B's (else C's) serial chain
-      for (Leg leg : {Leg::kB, Leg::kC}) {
-        const J first = leg == Leg::kB ? J::k1B : J::k1C;
-        if (!LegFullyUsed(weight, first)) continue;
-        const std::size_t i = Index(first);
-        const FkmResult serial =
-            SerialFkm(leg == Leg::kB ? legs.B : legs.C,
-                      {readings.value[i], readings.value[i + 1], readings.value[i + 2]}, leg);
-        if (!HasValue(serial.status)) return false;
-        R0 = serial.R_0E;
-        return true;
-      }
-      return false;
-    }
-    // k == 2: the classic model on the base encoders (the nominal device's: close enough to
-    // seed the model's fit)
-    if (weight[Index(J::k1A)] <= 0.0 || weight[Index(J::k1B)] <= 0.0 ||
-        weight[Index(J::k1C)] <= 0.0)
-      return false;
-    const ClassicFkmResult classic =
-        ClassicFkm(legs.nominal, BaseAnglesOf(q), std::nullopt, fkm_options);
-    if (!HasValue(classic.status)) return false;
-    R0 = classic.R_0E;
-    return true;
+    if (k == 1) return SerialSeed(legs, readings, R0);
+    return ClassicSeed(legs, readings, q, fkm_options, R0);
   };
 
   Eigen::Matrix3d seed_R;
@@ -326,38 +383,10 @@ FusedFkmResult FusedFkmOn(const LegGeometries& legs, const MasterJointAngles& q,
     if (!make_seed(k, seed_R)) continue;
     const Solve s = GaussNewton(legs, readings, seed_R, options);
     if (!s.converged) continue;
-    bool fits = true;
-    double largest = 0.0, chi_square = 0.0;
-    for (int n = 0; n < readings.count; ++n) {
-      const std::size_t j = readings.index[static_cast<std::size_t>(n)];
-      const double r = std::abs(s.residual[j]);
-      largest = std::max(largest, r);
-      chi_square += weight[j] * r * r;
-      if (r > std::max(options.max_residual_sigmas * options.reading_std_rad[j], 1e-3))
-        fits = false;
-    }
+    const Fit fit = FitOf(s, readings, options);
     // From the caller's seed, a long way means another branch (as classic tracking does).
-    if (k == 0 && s.travel > fkm_options.tracking_max_step) fits = false;
-    if (!fits) continue;
-    // The information's eigenvalues: their product over the cube of their mean.
-    const double det = s.information.determinant(), mean = s.information.trace() / 3.0;
-    result.conditioning = det > 0.0 && mean > 0.0 ? det / (mean * mean * mean) : 0.0;
-    result.status = result.conditioning < fkm_options.near_singular_threshold
-                        ? SolveStatus::kNearSingular
-                        : SolveStatus::kOk;
-    result.R_0E = s.R;
-    result.covariance_rad2 = s.covariance;
-    // Leg B's angles at the answer: the readings less their residuals, where read.
-    const std::size_t b = Index(J::k1B);
-    const auto at_answer = [&](std::size_t j) {
-      return weight[j] > 0.0 ? WrapAngle(readings.value[j] - s.residual[j]) : NAN;
-    };
-    result.chain_angles = {at_answer(b), at_answer(b + 1), at_answer(b + 2)};
-    result.residual = largest;
-    result.chi_square = chi_square;
-    result.roots = 1;
-    result.iterations = s.iterations;
-    result.fell_back = k != 0;
+    if (!fit.fits || (k == 0 && s.travel > fkm_options.tracking_max_step)) continue;
+    Accept(s, fit, readings, k, fkm_options, result);
     return result;
   }
   static_cast<FkmResult&>(result) = FailedFkmResult(SolveStatus::kNoRealRoot);
