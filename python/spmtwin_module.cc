@@ -72,6 +72,17 @@ PyGeometry MakeGeometry(const MasterGeometry& geometry,
 
 using Array = py::array_t<double, py::array::c_style>;
 
+// `array` as a C-contiguous float64 array (a copy when it is not one already). A conversion
+// that fails raises numpy's own error in Python (MemoryError for a copy too large, ...), never
+// a null array used as if it were one: array_t's converting constructor checks numpy's result
+// and throws error_already_set, which carries numpy's exception (array_t::ensure would clear
+// it and return a null handle).
+Array Converted(const py::array& array) {
+  Array converted(array);
+  if (!converted) throw py::value_error("the array could not be converted to float64");
+  return converted;
+}
+
 // A float64 N x columns array from `object`, or ValueError naming `name`.
 Array Matrix(const py::object& object, const char* name, py::ssize_t columns) {
   if (!py::isinstance<py::array>(object))

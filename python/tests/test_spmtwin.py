@@ -289,3 +289,49 @@ def test_the_stepped_twin_refuses_bad_commands_naming_them(tmp_path):
         bad = tmp_path / "bad.yaml"
         bad.write_text("duration_s: -1\n")
         spmtwin.Twin(str(bad))
+
+
+def test_status_lists_every_solve_status_of_the_library():
+    # The enumerators of SolveStatus (src/core/status.h), in order, as the files name them.
+    header = open(os.path.join(SOURCE, "src", "core", "status.h")).read()
+    body = header[header.index("enum class SolveStatus"):]
+    body = body[body.index("{") + 1:body.index("};")]
+    enumerators = [line.split(",")[0].strip() for line in body.splitlines()
+                   if line.strip().startswith("k")]
+    snake = ["".join("_" + c.lower() if c.isupper() else c for c in e[1:]).lstrip("_")
+             for e in enumerators]
+    assert "ambiguous" in snake
+    assert spmtwin.STATUS == snake
+
+
+def test_a_conversion_that_cannot_be_made_raises_instead_of_crashing():
+    # 10**10 rows of one (the broadcast view has stride 0): converting them to a contiguous
+    # float64 array needs 820 GiB, which numpy refuses with MemoryError.
+    overcommit = "/proc/sys/vm/overcommit_memory"
+    if os.path.exists(overcommit) and open(overcommit).read().strip() == "1":
+        pytest.skip("the kernel overcommits always: the allocation would succeed and be touched")
+    geometry = spmtwin.Geometry()
+    huge = np.broadcast_to(geometry.home_joints, (10**10, len(spmtwin.JOINTS)))
+    with pytest.raises((MemoryError, ValueError)):
+        spmtwin.fkm(geometry, "classic", huge)
+    quaternions = np.broadcast_to(np.array([1.0, 0.0, 0.0, 0.0]), (10**10, 4))
+    with pytest.raises((MemoryError, ValueError)):
+        spmtwin.ikm(geometry, quaternions)
+    # A wrong shape is refused before any conversion, whatever its size.
+    wrong = np.broadcast_to(np.zeros(len(spmtwin.JOINTS) + 1), (10**10, len(spmtwin.JOINTS) + 1))
+    with pytest.raises(ValueError, match="joints: expected an N x 11 array, got shape"):
+        spmtwin.fkm(geometry, "classic", wrong)
+    # And the module still works after the failures.
+    _, status = spmtwin.fkm(geometry, "classic", np.tile(geometry.home_joints, (2, 1)))
+    assert list(status) == [OK, OK]
+
+
+def test_load_log_reads_numbers_with_the_strict_reader(tmp_path):
+    log = tmp_path / "log.csv"
+    log.write_text("time_s,a,b,c\n0.001,1.5,0x10,inf\n0.002,nan,1,2\n")
+    columns = spmtwin.load_log(str(log))
+    assert columns["a"].dtype == np.float64
+    assert columns["a"][0] == 1.5 and np.isnan(columns["a"][1])
+    # Hexadecimal and infinities are not numbers of spmtwin's files: their columns are text.
+    assert columns["b"] == ["0x10", "1"]
+    assert columns["c"] == ["inf", "2"]
