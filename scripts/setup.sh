@@ -11,6 +11,7 @@ packages=(
   libglvnd-dev                                   # OpenGL headers that MuJoCo's CMake package asks for
   libosmesa6-dev libpng-dev                      # offscreen rendering, PNG output
   libgtest-dev libgmock-dev libbenchmark-dev     # tests and benchmarks
+  clang-format clang-tidy                        # ctest formatting (clang-format-14); scripts/tidy.sh
   python3-matplotlib python3-numpy python3-scipy  # plots from the CSV outputs; the fit of the paper_device preset
   pybind11-dev python3-pybind11 python3-dev python3-pytest  # python/: the bindings and their tests
   parallel                                       # GNU parallel: sweeps over local jobs or ssh hosts

@@ -58,10 +58,11 @@ struct MasterSensorSpec {
 // calibration, harmonic, play, delay).
 double ReadingStd(const JointSensorSpec& spec);
 
-// The sensors a device of this kind would have (docs/calibration.md, "The sensors section"): 17-bit-class optical
-// encoders behind the base motors (theta1A, theta1B, theta1C: 2^17 counts/rev after the
-// capstan, noise 0.002 deg); small 12-bit magnetic encoders on the passive joints (4096
-// counts/rev, noise 0.03 deg), no delay. Biases are set by the calibration scenario.
+// The sensors a device of this kind would have (docs/calibration.md, "The sensors section"):
+// 17-bit-class optical encoders behind the base motors (theta1A, theta1B, theta1C: 2^17
+// counts/rev after the capstan, noise 0.002 deg); small 12-bit magnetic encoders on the
+// passive joints (4096 counts/rev, noise 0.03 deg), no delay. Biases are set by the
+// calibration scenario.
 MasterSensorSpec RealisticMasterSensors(std::uint32_t seed);
 
 // Every joint's ReadingStd, in the order of MasterJoint (RealisticReadingStds: of

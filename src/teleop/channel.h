@@ -15,7 +15,7 @@ struct MasterToSlave {
 
 // Slave to master: the environment's effort on the instrument and the slave port's energy.
 struct SlaveToMaster {
-  RcmVector effort;  // moment about the RCM (S frame, N m), axial force (N, + into the patient)
+  RcmVector effort;   // moment about the RCM (S frame, N m), axial force (N, + into the patient)
   double in_J = 0.0;  // the slave port's IN energy
   RcmVector wave;     // wave variables: v_s
 };
