@@ -6,7 +6,7 @@ project(spmtwin VERSION 0.1.0 LANGUAGES CXX)
 # <- sim/ (MuJoCo) <- apps/ (the spmtwin command line).
 
 option(SPMTWIN_WITH_MUJOCO "Build the MuJoCo twin (sim/, render/, apps/); OFF builds and installs only the kinematics (src/, Eigen only)" ON)
-option(SPMTWIN_BUILD_TESTS "Build the GoogleTest suite (needs SPMTWIN_WITH_MUJOCO)" ON)
+option(SPMTWIN_BUILD_TESTS "Build the GoogleTest suite (with SPMTWIN_WITH_MUJOCO=OFF: the tests of the kinematics alone and the source checks)" ON)
 option(SPMTWIN_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(SPMTWIN_BUILD_PYTHON "Build the Python module (python/, needs pybind11)" ON)
 option(SPMTWIN_WERROR "Treat warnings in spmtwin's own code as errors (CI)" OFF)
@@ -59,7 +59,7 @@ endif()
 # cmake --install: libraries, headers, the program, the models, spmtwinConfig.cmake.
 include(cmake/install.cmake)
 
-if(SPMTWIN_BUILD_TESTS AND SPMTWIN_WITH_MUJOCO)
+if(SPMTWIN_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)

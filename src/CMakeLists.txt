@@ -37,5 +37,7 @@ target_include_directories(spmtwin_kin PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE
 set_target_properties(spmtwin_kin PROPERTIES EXPORT_NAME kinematics)
 add_library(spmtwin::kinematics ALIAS spmtwin_kin)
 target_link_libraries(spmtwin_kin PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:spmtwin_warnings>)
+# The headers use C++20 (std::span, std::numbers): a consumer gets it with the target.
+target_compile_features(spmtwin_kin PUBLIC cxx_std_20)
 # errno is never read: let sqrt compile to one instruction.
 target_compile_options(spmtwin_kin PRIVATE -fno-math-errno)

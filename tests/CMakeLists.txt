@@ -22,6 +22,8 @@ function(spmtwin_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The kinematics' own tests: they link spmtwin::kin alone (Eigen), so they are built and run
+# with SPMTWIN_WITH_MUJOCO=OFF too.
 spmtwin_add_test(rotation_test rotation_test.cc)
 spmtwin_add_test(fast_trig_test fast_trig_test.cc)
 spmtwin_add_test(polynomial_roots_test polynomial_roots_test.cc)
@@ -37,6 +39,41 @@ spmtwin_add_test(joint_correction_test joint_correction_test.cc)
 spmtwin_add_test(classic_fkm_test classic_fkm_test.cc)
 spmtwin_add_test(improved_fkm_test improved_fkm_test.cc)
 spmtwin_add_test(serial_fkm_test serial_fkm_test.cc)
+spmtwin_add_test(slave_kinematics_test slave_kinematics_test.cc)
+spmtwin_add_test(teleop_mapping_test teleop_mapping_test.cc)
+spmtwin_add_test(statistics_test statistics_test.cc)
+spmtwin_add_test(hold_steadiness_test hold_steadiness_test.cc)
+spmtwin_add_test(engagement_test engagement_test.cc)
+spmtwin_add_test(teleop_filters_test teleop_filters_test.cc)
+spmtwin_add_test(teleop_master_side_test teleop_master_side_test.cc)
+spmtwin_add_test(wave_slave_end_test wave_slave_end_test.cc)
+spmtwin_add_test(teleop_stats_test teleop_stats_test.cc)
+spmtwin_add_test(sensor_model_test sensor_model_test.cc)
+spmtwin_add_test(hand_trajectory_test hand_trajectory_test.cc)
+
+# The layers of README's "Layout": a lower layer never includes a higher one.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layering COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
+add_test(NAME layering_check_catches_a_violation COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layers.py --self-test)
+# README's "Layout" table names every folder of the tree, and no other.
+add_test(NAME layout_table COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layout_table.py ${PROJECT_SOURCE_DIR})
+add_test(NAME layout_table_check_catches_a_missing_row COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layout_table.py --self-test)
+# No function over 80 lines (scripts/check_function_length.py, with its allow-list
+# scripts/function_length_allow.txt), and the check's self-test (81 lines fail, 80 pass).
+add_test(NAME function_length COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_function_length.py ${PROJECT_SOURCE_DIR})
+add_test(NAME function_length_self_test COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_function_length.py --self-test)
+# Every .h/.cc of the repository as clang-format-14 writes it (scripts/check_format.sh), and the
+# check's self-test (a misformatted copy fails); skipped (exit 77) when clang-format is absent.
+add_test(NAME formatting COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME formatting_self_test COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_format.sh --self-test)
+set_tests_properties(formatting formatting_self_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The rest needs the twin (MuJoCo, io/, the program).
+if(NOT SPMTWIN_WITH_MUJOCO)
+  return()
+endif()
+
+spmtwin_add_test(mujoco_tools_test mujoco_tools_test.cc)
 spmtwin_add_test(geometry_file_test geometry_file_test.cc LIBS spmtwin::io)
 spmtwin_add_test(csv_table_test csv_table_test.cc LIBS spmtwin::io)
 spmtwin_add_test(yaml_fields_test yaml_fields_test.cc LIBS spmtwin::io)
@@ -59,24 +96,12 @@ spmtwin_add_test(scenario_test scenario_test.cc LIBS spmtwin::runner)
 spmtwin_add_test(model_cache_test model_cache_test.cc LIBS spmtwin::runner)
 spmtwin_add_test(model_size_test model_size_test.cc LIBS spmtwin::runner)
 spmtwin_add_test(render_test render_test.cc LIBS spmtwin::sim spmtwin::render)
-spmtwin_add_test(mujoco_tools_test mujoco_tools_test.cc)
-spmtwin_add_test(slave_kinematics_test slave_kinematics_test.cc)
-spmtwin_add_test(teleop_mapping_test teleop_mapping_test.cc)
-spmtwin_add_test(statistics_test statistics_test.cc)
-spmtwin_add_test(hold_steadiness_test hold_steadiness_test.cc)
 spmtwin_add_test(number_text_test number_text_test.cc LIBS spmtwin::io)
-spmtwin_add_test(engagement_test engagement_test.cc)
-spmtwin_add_test(teleop_filters_test teleop_filters_test.cc)
-spmtwin_add_test(teleop_master_side_test teleop_master_side_test.cc)
-spmtwin_add_test(wave_slave_end_test wave_slave_end_test.cc)
-spmtwin_add_test(teleop_stats_test teleop_stats_test.cc)
 spmtwin_add_test(slave_mjcf_test slave_mjcf_test.cc LIBS spmtwin::sim)
 spmtwin_add_test(slave_forces_test slave_forces_test.cc LIBS spmtwin::sim)
 spmtwin_add_test(master_statics_test master_statics_test.cc LIBS spmtwin::sim)
 spmtwin_add_test(haptics_test haptics_test.cc LIBS spmtwin::runner)
 spmtwin_add_test(teleop_controller_test teleop_controller_test.cc LIBS spmtwin::runner)
-spmtwin_add_test(sensor_model_test sensor_model_test.cc)
-spmtwin_add_test(hand_trajectory_test hand_trajectory_test.cc)
 spmtwin_add_test(as_built_test as_built_test.cc LIBS spmtwin::sim spmtwin::io)
 spmtwin_add_test(paper_experiments_test paper_experiments_test.cc LIBS spmtwin::studies)
 spmtwin_add_test(sweep_test sweep_test.cc LIBS spmtwin::studies nlohmann_json::nlohmann_json)
@@ -131,13 +156,6 @@ target_compile_definitions(controller_plugin_test PRIVATE
 add_dependencies(controller_plugin_test spmtwin ${test_plugins})
 gtest_discover_tests(controller_plugin_test DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_REQUIRED example_plugin)
 
-# The layers of README's "Layout": a lower layer never includes a higher one.
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
-add_test(NAME layering COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
-add_test(NAME layering_check_catches_a_violation COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layers.py --self-test)
-# README's "Layout" table names every folder of the tree, and no other.
-add_test(NAME layout_table COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layout_table.py ${PROJECT_SOURCE_DIR})
-add_test(NAME layout_table_check_catches_a_missing_row COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check_layout_table.py --self-test)
 
 # The hostile-input corpus (tests/data/hostile/cases.json), replayed against the program.
 add_test(NAME hostile_inputs COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/hostile_inputs.py

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The CMake package as a user meets it (ctest: install_tree): installs the build into a
 # temporary prefix, builds a project outside spmtwin against it (find_package(spmtwin),
-# spmtwin::kinematics: the classic FKM at home), builds the example controller plugin
+# spmtwin::kinematics: the classic FKM at home; the consumer sets no C++ standard, the target
+# carries C++20), builds the example controller plugin
 # against the installed plugin API and runs it in a scenario with the installed spmtwin and
 # models; then builds the kinematics alone (-DSPMTWIN_WITH_MUJOCO=OFF: Eigen only), installs
 # it and builds the same consumer against that.
@@ -50,7 +51,8 @@ grep -q '"status": "ok"' "$work/plugin_out/summary.json" || fail "the plugin run
 
 step "the kinematics alone (SPMTWIN_WITH_MUJOCO=OFF), installed, and the consumer on it"
 cmake -S "$src" -B "$work/kin_build" -G "$generator" -DCMAKE_BUILD_TYPE=Release \
-  -DSPMTWIN_WITH_MUJOCO=OFF >> "$work/log.txt" 2>&1 || fail "configure the kinematics alone"
+  -DSPMTWIN_WITH_MUJOCO=OFF -DSPMTWIN_BUILD_TESTS=OFF >> "$work/log.txt" 2>&1 ||
+  fail "configure the kinematics alone"
 cmake --build "$work/kin_build" >> "$work/log.txt" 2>&1 || fail "build the kinematics alone"
 cmake --install "$work/kin_build" --prefix "$work/kin_prefix" >> "$work/log.txt" 2>&1 || fail "install the kinematics alone"
 [[ ! -e "$work/kin_prefix/bin/spmtwin" && ! -e "$work/kin_prefix/lib/libspmtwin_sim.a" ]] ||

@@ -10,8 +10,8 @@
 cmake_minimum_required(VERSION 3.22)
 project(spmtwin_joint_damping LANGUAGES CXX)
 
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# No CMAKE_CXX_STANDARD: spmtwin::plugin_api carries C++20 (target_compile_features), and so
+# does the from-source stand-in below.
 set(SPMTWIN_SOURCE_DIR "" CACHE PATH "An spmtwin source tree to build against (empty: find_package(spmtwin))")
 if(SPMTWIN_SOURCE_DIR)
   if(NOT EXISTS "${SPMTWIN_SOURCE_DIR}/sim/controller.h")
@@ -22,6 +22,7 @@ if(SPMTWIN_SOURCE_DIR)
   add_library(spmtwin_plugin_api_from_source INTERFACE)
   target_include_directories(spmtwin_plugin_api_from_source INTERFACE ${SPMTWIN_SOURCE_DIR})
   target_link_libraries(spmtwin_plugin_api_from_source INTERFACE Eigen3::Eigen mujoco::mujoco)
+  target_compile_features(spmtwin_plugin_api_from_source INTERFACE cxx_std_20)
   set(plugin_api spmtwin_plugin_api_from_source)
 else()
   find_package(spmtwin 0.1 REQUIRED)

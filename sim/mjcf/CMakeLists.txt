@@ -7,4 +7,5 @@ add_library(spmtwin_mjcf
 )
 add_library(spmtwin::mjcf ALIAS spmtwin_mjcf)
 target_link_libraries(spmtwin_mjcf PUBLIC spmtwin::kin PRIVATE fmt::fmt $<BUILD_INTERFACE:spmtwin_warnings>)
+target_compile_features(spmtwin_mjcf PUBLIC cxx_std_20)
 set_target_properties(spmtwin_mjcf PROPERTIES EXPORT_NAME mjcf)
