@@ -101,7 +101,7 @@ YAML::Node LoadYamlFile(const std::string& path) {
 }
 
 YamlMap::YamlMap(YAML::Node node, std::string path, std::string where)
-    : node_(std::move(node)), path_(std::move(path)), where_(std::move(where)) {
+    : node_(node), path_(std::move(path)), where_(std::move(where)) {
   if (!node_.IsMap()) {
     Fail("", node_.IsNull() ? "is empty, expected a mapping of keys to values"
                             : "expected a mapping of keys to values");

@@ -66,7 +66,7 @@ MasterJacobian ComputeJacobian(const MasterGeometry& geometry, const Eigen::Matr
   if (lu.isInvertible()) {
     jac.J = lu.solve(jac.B);
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(jac.J);
-    const Eigen::Vector3d sigma = svd.singularValues();  // descending
+    const Eigen::Vector3d& sigma = svd.singularValues();  // descending
     jac.dexterity = sigma(0) > 0.0 ? sigma(2) / sigma(0) : 0.0;
   } else {
     jac.dexterity = 0.0;

@@ -11,7 +11,8 @@ EngagementStep Engagement::Step(const MasterState& master, const SlavePose& held
   step.clutched = master.clutched;
   if (follow_error_rad > params_.follow_error_tolerance_rad) fault_ = true;
   step.fault = fault_;
-  if (fault_) {
+  // The holding cases are separate branches, each saying why it holds.
+  if (fault_) {  // NOLINT(bugprone-branch-clone)
     // The slave holds where it was last sent; nothing re-engages.
   } else if (!master.valid) {
     step.fkm_hold = true;  // hold, and re-engage once the forward model answers again
