@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <Eigen/Geometry>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -305,6 +306,45 @@ TEST(Cli, RunSetChangesTheScenarioAndTheSummarySaysSo) {
         << "expected '" << c.message << "' in '" << bad.err << "'";
   }
   EXPECT_FALSE(std::filesystem::exists(TempPath("set_bad") + "/summary.json"));
+}
+
+// A haptic run's console summary says what summary.json's teleop section holds: the tracking,
+// the rendered force's fidelity and the stability verdict; a run without tele-operation says
+// none of it.
+TEST(Cli, AHapticRunPrintsItsForceFiguresOnTheConsole) {
+  const std::string out = TempPath("haptic_out");
+  const CliRun run = Spmtwin(
+      fmt::format("run {}/sim/scenarios/haptic_palpation.yaml --out {}", SPMTWIN_SOURCE_DIR, out));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  std::ifstream summary(fmt::format("{}/summary.json", out));
+  const nlohmann::json teleop = nlohmann::json::parse(summary).at("teleop");
+  const nlohmann::json& feedback = teleop.at("force_feedback");
+  const nlohmann::json& window = teleop.at("stability");
+  for (const std::string& expected :
+       {fmt::format("  teleop    tracking RMS {:.3g} deg, max {:.3g} deg",
+                    teleop.at("tracking_rms_deg").get<double>(),
+                    teleop.at("tracking_max_deg").get<double>()),
+        fmt::format("  feedback  moment peak {:.3g} N m, RMS error {:.3g} N m",
+                    feedback.at("environment_moment_peak_Nm").get<double>(),
+                    feedback.at("moment_rms_error_Nm").get<double>()),
+        fmt::format("axial peak {:.3g} N, RMS error {:.3g} N",
+                    feedback.at("environment_axial_peak_N").get<double>(),
+                    feedback.at("axial_rms_error_N").get<double>()),
+        fmt::format("  stability 4.3-5.5 s: tissue force {:.3g} N, std {:.3g} N",
+                    window.at("tissue_force_mean_N").get<double>(),
+                    window.at("tissue_force_std_N").get<double>()),
+        std::string("left the tissue 0 ticks: stable")}) {
+    EXPECT_NE(run.err.find(expected), std::string::npos)
+        << "expected '" << expected << "' in '" << run.err << "'";
+  }
+  const std::string model = fmt::format("{}/models/master.xml", SPMTWIN_SOURCE_DIR);
+  const std::string plain = TempPath("plain.yaml");
+  std::ofstream(plain) << "duration_s: 0.1\nmodel: " << model
+                       << "\nhand: {kind: random, seed: 2, segment_s: 0.1}\n";
+  const CliRun quiet = Spmtwin(fmt::format("run {} --out {}", plain, TempPath("plain_out")));
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err.find("feedback"), std::string::npos) << quiet.err;
+  EXPECT_EQ(quiet.err.find("teleop"), std::string::npos) << quiet.err;
 }
 
 // A run's log has the sensor readings under the names `spmtwin fkm` reads: replaying it

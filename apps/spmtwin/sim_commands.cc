@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -155,6 +156,44 @@ int ExitCodeOf(const sim::RunSummary& summary) {
   return 1;
 }
 
+// A figure of summary.json, NaN where it has none (or not a number).
+double Figure(const nlohmann::ordered_json& object, const char* key) {
+  return object.contains(key) && object[key].is_number() ? object[key].get<double>() : NAN;
+}
+
+// A tele-operation run's figures from summary.json's `teleop` (docs/outputs.md): the tracking,
+// and with force feedback (a haptic scenario) what the hand felt against what the slave met
+// and, with a stability window, the verdict.
+void PrintTeleopFigures(const nlohmann::ordered_json& summary) {
+  if (!summary.contains("teleop")) return;
+  const nlohmann::ordered_json& t = summary["teleop"];
+  fmt::print(stderr, "  teleop    tracking RMS {:.3g} deg, max {:.3g} deg; tip RMS {:.3g} mm\n",
+             Figure(t, "tracking_rms_deg"), Figure(t, "tracking_max_deg"),
+             1e3 * Figure(t, "tip_tracking_rms_m"));
+  if (t.contains("force_feedback")) {
+    const nlohmann::ordered_json& f = t["force_feedback"];
+    fmt::print(stderr,
+               "  feedback  moment peak {:.3g} N m, RMS error {:.3g} N m ({:.3g} % of peak); "
+               "axial peak {:.3g} N, RMS error {:.3g} N ({:.3g} %)\n",
+               Figure(f, "environment_moment_peak_Nm"), Figure(f, "moment_rms_error_Nm"),
+               Figure(f, "moment_rms_error_percent_of_peak"), Figure(f, "environment_axial_peak_N"),
+               Figure(f, "axial_rms_error_N"), Figure(f, "axial_rms_error_percent_of_peak"));
+    fmt::print(stderr, "  passivity {}, {:.3g} J dissipated; feedback saturated {:.0f} ticks\n",
+               f.value("passivity_method", std::string("?")), Figure(f, "passivity_dissipated_J"),
+               Figure(f, "saturated_ticks"));
+  }
+  if (t.contains("stability")) {
+    const nlohmann::ordered_json& w = t["stability"];
+    fmt::print(stderr,
+               "  stability {:g}-{:g} s: tissue force {:.3g} N, std {:.3g} N ({:.3g} %); left the "
+               "tissue {:.0f} ticks: {}\n",
+               Figure(w, "window_start_s"), Figure(w, "window_end_s"),
+               Figure(w, "tissue_force_mean_N"), Figure(w, "tissue_force_std_N"),
+               Figure(w, "oscillation_percent"), Figure(w, "left_tissue_ticks"),
+               Figure(w, "stable") == 1.0 ? "stable" : "not stable");
+  }
+}
+
 int RunRun(const RunOptions& options) {
   const io::Scenario scenario = io::LoadScenarioFile(options.scenario, options.settings);
   // The twin checked is the one run; with a plugin, the check loads none (no code runs before
@@ -181,6 +220,7 @@ int RunRun(const RunOptions& options) {
           m.method, m.max_error_rad, m.rms_error_rad, m.failures, m.median_solve_ns);
     }
     const nlohmann::ordered_json& j = summary.json;
+    PrintTeleopFigures(j);
     if (j.contains("closure_residual")) {
       fmt::print(stderr, "  closure residual max {:.3g} rad; ",
                  j["closure_residual"]["max_rad"].get<double>());
