@@ -19,7 +19,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -376,10 +375,6 @@ class PyTwin {
  private:
   std::unique_ptr<spmtwin::sim::SteppedTwin> twin_;
 };
-
-}  // namespace
-
-namespace {
 
 // spmtwin.JOINTS and spmtwin.STATUS: the joint columns' names and every solve status's name,
 // in the order of the codes the calls return (the library's own list, kAllSolveStatuses).
