@@ -133,8 +133,8 @@ void LoadHandSection(YamlMap& hand, const std::string& scenario_path, Scenario& 
   s.hand_trigger_rad = LoadProfile(hand, "trigger_rad");
   if (hand.Has("release_s"))
     s.hand_release_s = hand.Number("release_s", kin::Range::Closed(0.0, s.duration_s), "s");
-  s.hand = LoadHand(hand, s.duration_s, scenario_path, s.hand_description, s.random_hand,
-                    s.hand_file);
+  s.hand =
+      LoadHand(hand, s.duration_s, scenario_path, s.hand_description, s.random_hand, s.hand_file);
 }
 
 }  // namespace spmtwin::io

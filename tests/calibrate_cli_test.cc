@@ -212,7 +212,8 @@ TEST(Calibrate, BadBenchFilesAreRefusedNamingTheLine) {
       {"--in " + write("nan.csv", nan_rows),
        "nan.csv:8:3: column 't2B': 'nan' is not a finite number"},
       {"--in " + write("short.csv", short_rows), "short.csv:6"},
-      {"--in " + write("two.csv", {lines[0], lines[1], lines[2]}), "more distinct poses are needed"},
+      {"--in " + write("two.csv", {lines[0], lines[1], lines[2]}),
+       "more distinct poses are needed"},
       {"--in " + good + " --parameters offset_t9Z", "unknown parameter 'offset_t9Z'"},
       {"--in " + write("no_leg_B.csv", {"t1A,t1B,t1C", "0,0,0"}), "t2B"},
   };
