@@ -163,7 +163,7 @@ void WriteInputProvenance(const io::Scenario& scenario, const Twin* twin, Summar
   j.Text("scenario_fnv1a64", io::Fnv1a64(YAML::Dump(scenario.document)));
   j.BeginObject("seeds");
   if (scenario.random_hand.enabled) j.Integer("hand", scenario.random_hand.seed);
-  j.Integer("sensors", scenario.sensors.seed);  // the readings' noise: the trial
+  j.Integer("sensors", scenario.sensors.seed);                 // the readings' noise: the trial
   j.Integer("sensors_device", scenario.sensors.DeviceSeed());  // their device part, the bench
   j.Integer("device", scenario.device.seed);
   j.EndObject();
