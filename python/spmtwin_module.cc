@@ -37,6 +37,7 @@
 #include "io/identified_file.h"
 #include "io/input_error.h"
 #include "io/number_text.h"
+#include "io/scenario_file.h"
 #include "sim/control_loop.h"
 #include "sim/runner/scenario_runner.h"
 #include "sim/runner/stepped_twin.h"
@@ -234,16 +235,26 @@ py::object RunScenario(const std::string& path, const std::string& out, const py
   const py::object dumps = py::module_::import("json").attr("dumps");
   for (const auto& [key, value] : settings)
     lines.push_back(py::str(key).cast<std::string>() + "=" + dumps(value).cast<std::string>());
+  // One twin build, the check's, kept for the run (as `spmtwin run`); with plugins the check
+  // loads none of their code and the run builds the twin after claiming its folder.
   spmtwin::io::Scenario scenario;
+  spmtwin::sim::BuiltTwin built;
   try {
-    scenario = spmtwin::sim::LoadScenario(path, lines);
+    scenario = spmtwin::io::LoadScenarioFile(path, lines);
+    const bool plugins = spmtwin::sim::HasPlugins(scenario);
+    built = spmtwin::sim::CheckTwinBuilds(
+        scenario, nullptr,
+        plugins ? spmtwin::sim::Plugins::kCheckFilesOnly : spmtwin::sim::Plugins::kLoad);
+    if (plugins) built.twin.reset();
   } catch (const spmtwin::io::InputError& error) {
     throw py::value_error(error.what());
   }
   spmtwin::sim::RunSummary summary;
   {
     py::gil_scoped_release release;
-    summary = spmtwin::sim::RunScenario(scenario, out.empty() ? scenario.output_dir : out, nullptr);
+    const std::string folder = out.empty() ? scenario.output_dir : out;
+    summary = built.twin ? spmtwin::sim::RunScenario(std::move(built), folder, nullptr)
+                         : spmtwin::sim::RunScenario(scenario, folder, nullptr);
   }
   return py::module_::import("json").attr("loads")(summary.json.dump());
 }
