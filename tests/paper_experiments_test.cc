@@ -15,6 +15,7 @@
 #include "sim/runner/scenario_seed.h"
 #include "src/master/dexterity_map.h"
 #include "src/math/rotation.h"
+#include "src/math/statistics.h"
 #include "studies/monte_carlo.h"
 #include "tests/mujoco_fixture.h"
 #include "tests/test_support.h"
@@ -129,6 +130,41 @@ TEST_F(MonteCarlo, ShardsMergeToTheUnshardedRun) {
       io::InputError);
   // A seed twice is refused.
   EXPECT_THROW(ReadMonteCarloRows({shard_files[0], shard_files[0]}), io::InputError);
+}
+
+// --hold-device: the scenario's device (here its fixture error and sensor errors) for every
+// seed, the trial (hand, noise) drawn per seed: the seeds' signed phi means spread far less
+// than with a device per seed; the shard says so and does not merge with the other kind.
+TEST_F(MonteCarlo, AHeldDeviceLeavesTheTrialsSpreadAlone) {
+  const fs::path dir = testing::FreshTestDir();
+  std::ofstream(dir / "mc.yaml") << PinnedScenario(0.6);
+  const Scenario scenario = LoadScenario((dir / "mc.yaml").string());
+  const auto spread_of = [](const std::vector<MonteCarloRow>& rows, const std::string& method) {
+    kin::RunningStats means;
+    for (const MonteCarloRow& r : rows)
+      if (r.method == method) means.Add(r.phi_mean_rad);
+    return means.std();
+  };
+  const std::vector<MonteCarloRow> both = RunMonteCarlo(
+      scenario, {.first_seed = 1, .seeds = 6, .jobs = 2}, (dir / "both").string(), nullptr);
+  const std::vector<MonteCarloRow> held =
+      RunMonteCarlo(scenario, {.first_seed = 1, .seeds = 6, .jobs = 2, .hold_device = true},
+                    (dir / "held").string(), nullptr);
+  const double spread_both = spread_of(both, "serial"), spread_held = spread_of(held, "serial");
+  EXPECT_LT(spread_held, 0.5 * spread_both);
+  EXPECT_GT(spread_held, 0.0);  // the trials still differ
+  RecordProperty("serial_phi_mean_spread_deg_device_per_seed",
+                 testing::Scientific(spread_both * kin::kRadToDeg));
+  RecordProperty("serial_phi_mean_spread_deg_device_held",
+                 testing::Scientific(spread_held * kin::kRadToDeg));
+  const std::string held_file = (dir / "held" / "montecarlo_0_of_1.csv").string();
+  EXPECT_EQ(ReadMonteCarloRows({held_file}).campaign.draws, "trial");
+  EXPECT_EQ(ReadMonteCarloRows({(dir / "both" / "montecarlo_0_of_1.csv").string()}).campaign.draws,
+            "both");
+  EXPECT_THROW(ReadMonteCarloRows({held_file, (dir / "both" / "montecarlo_0_of_1.csv").string()}),
+               io::InputError);
+  EXPECT_NE(MergeMonteCarlo(ReadMonteCarloRows({held_file})).find("\"draws\": \"trial\""),
+            std::string::npos);
 }
 
 // Same seed, same log, bit for bit: the random hand, the sensor noise and the fixture
