@@ -131,6 +131,7 @@ std::vector<std::pair<std::string, std::string>> InputFilesOf(const Scenario& sc
   if (!scenario.hand_file.empty()) files.emplace_back("hand", scenario.hand_file);
   for (const ControllerSpec& c : scenario.controllers)
     if (c.is_plugin) files.emplace_back("plugin", c.path);
+  files.insert(files.end(), scenario.also_read.begin(), scenario.also_read.end());
   return files;
 }
 

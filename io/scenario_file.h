@@ -110,6 +110,9 @@ struct Scenario {
   kin::HandTrajectory hand{{{0.0, Eigen::Quaterniond::Identity()}}};
   std::string hand_description;
   std::string hand_file;  // a recorded hand's CSV ("" otherwise)
+  // Files a command read for this run beside the scenario's own (spmtwin check's thresholds):
+  // role and path, digested into summary.json's provenance with the rest.
+  std::vector<std::pair<std::string, std::string>> also_read;
   RandomHandSpec random_hand;
   kin::ScalarProfile hand_slider_m;     // the grip along Z_E (m): the insertion channel
   kin::ScalarProfile hand_trigger_rad;  // the trigger (rad): the grasp channel

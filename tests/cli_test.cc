@@ -254,6 +254,20 @@ TEST(Cli, ModelRenderAndRun) {
   EXPECT_EQ(provenance.at("scenario_file_fnv1a64"), io::Fnv1a64(testing::ReadFile(scenario)));
   EXPECT_GE(provenance.at("commit").get<std::string>().size(), 7u);
   EXPECT_NE(provenance.at("compiler").get<std::string>(), "");
+  EXPECT_EQ(provenance.at("files").at("scenario").at("fnv1a64"),
+            io::Fnv1a64(testing::ReadFile(scenario)));
+  // `check` reads a thresholds file for its run: in the run's provenance too.
+  const std::string thresholds =
+      std::string(SPMTWIN_SOURCE_DIR) + "/tests/data/accuracy_thresholds.yaml";
+  const std::string checked = TempPath("check_out");
+  const CliRun check =
+      Spmtwin("check " + scenario + " --thresholds " + thresholds + " --out " + checked);
+  EXPECT_NE(check.exit_code, 2) << check.err;  // it ran (its figures may miss: 3)
+  std::ifstream check_summary(checked + "/summary.json");
+  ASSERT_TRUE(check_summary.good()) << check.err;
+  const nlohmann::json check_json = nlohmann::json::parse(check_summary);
+  EXPECT_EQ(check_json.at("provenance").at("files").at("thresholds").at("fnv1a64"),
+            io::Fnv1a64(testing::ReadFile(thresholds)));
 }
 
 // `run --set KEY=VALUE` changes the scenario for this run (checked as the file would be) and

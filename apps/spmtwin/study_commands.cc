@@ -243,8 +243,9 @@ struct CheckOptions {
 // exceeded.
 int RunCheck(const CheckOptions& o) {
   const std::vector<io::Threshold> thresholds = io::LoadThresholds(o.thresholds);
-  const io::Scenario scenario = io::LoadScenarioFile(o.scenario);
-  sim::BuiltTwin twin = sim::CheckTwinBuilds(scenario);  // the twin checked is the one run
+  io::Scenario scenario = io::LoadScenarioFile(o.scenario);
+  scenario.also_read.emplace_back("thresholds", o.thresholds);  // in the run's provenance
+  sim::BuiltTwin twin = sim::CheckTwinBuilds(scenario);         // the twin checked is the one run
   const std::string out = o.out.empty() ? scenario.output_dir : o.out;
   const sim::RunSummary summary =
       sim::RunScenario(std::move(twin), out, nullptr,
