@@ -10,3 +10,10 @@ add_custom_target(bench
 # A driver for callgrind: repeatable instruction counts per call (scripts/instruction_counts.sh).
 add_executable(fkm_instruction_count fkm_instruction_count.cc)
 target_link_libraries(fkm_instruction_count PRIVATE spmtwin::kin spmtwin_warnings)
+
+# Where a picture's cost goes, phase by phase (CPU time; scripts/render_profile.sh runs it
+# under callgrind too).
+add_executable(render_profile render_profile.cc)
+target_link_libraries(render_profile PRIVATE spmtwin::runner spmtwin::sim fmt::fmt spmtwin_warnings)
+target_include_directories(render_profile PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(render_profile spmtwin_render)

@@ -162,6 +162,10 @@ Scenario LoadScenarioYaml(const YAML::Node& document, const std::string& path) {
     YamlMap video = file.Map("video");
     s.video = LoadVideo(video, s.control_rate_hz);
   }
+  if (file.Has("render")) {
+    YamlMap render = file.Map("render");
+    s.render_quality = LoadRenderQuality(render);
+  }
   LoadSensorSections(file, s);
   s.output_dir = file.String("output", "out/" + s.name);
   file.Finish();

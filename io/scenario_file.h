@@ -7,11 +7,13 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
 
+#include "render/render_quality.h"
 #include "src/calibration/bench_procedure.h"
 #include "src/master/as_built.h"
 #include "src/master/master_geometry.h"
@@ -35,7 +37,8 @@ struct VideoSpec {
   int width = 640, height = 480;  // pixels, even
   bool overlay = true;            // the simulated time and the forward models' errors on the frame
   int crf = 23;          // x264's constant rate factor: 0 lossless .. 51 worst, 23 its default
-  int multisamples = 0;  // antialiasing samples per pixel (0: none, ~2.5x faster to draw)
+  // Antialiasing samples per pixel; unset: the render quality's (0 but at `high`).
+  std::optional<int> multisamples;
 };
 
 // A random hand kept as its parameters, so that a Monte Carlo run can draw it again
@@ -125,6 +128,8 @@ struct Scenario {
   bool log_solve_time = true;
   SnapshotSpec snapshots;
   VideoSpec video;
+  // The `render` section's quality: what snapshots and video frames cost and look like.
+  render::RenderQuality render_quality = render::kDefaultRenderQuality;
   std::string output_dir;  // relative to the working directory
   // KEY=VALUE settings applied on top of the file (`spmtwin run --set`), as given.
   std::vector<std::string> settings;

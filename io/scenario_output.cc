@@ -84,8 +84,8 @@ VideoSpec LoadVideo(YamlMap& video, double control_rate_hz) {
   LoadVideoSize(video, spec);
   spec.overlay = video.Boolean("overlay", spec.overlay);
   spec.crf = video.Integer("crf", kin::Range::Closed(0, 51), spec.crf);
-  spec.multisamples =
-      video.Integer("multisamples", kin::Range::Closed(0, 16), spec.multisamples, "samples/px");
+  if (video.Has("multisamples"))
+    spec.multisamples = video.Integer("multisamples", kin::Range::Closed(0, 16), "samples/px");
   video.Finish();
   if (spec.enabled) {
     try {
@@ -95,6 +95,21 @@ VideoSpec LoadVideo(YamlMap& video, double control_rate_hz) {
     }
   }
   return spec;
+}
+
+render::RenderQuality LoadRenderQuality(YamlMap& render) {
+  render::RenderQuality quality = render::kDefaultRenderQuality;
+  if (render.Has("quality")) {
+    const std::string text = render.String("quality");
+    const auto parsed = render::ParseRenderQuality(text);
+    if (!parsed) {
+      render.Fail("quality",
+                  fmt::format("unknown quality '{}': expected draft, normal or high", text));
+    }
+    quality = *parsed;
+  }
+  render.Finish();
+  return quality;
 }
 
 }  // namespace spmtwin::io

@@ -43,6 +43,8 @@ TissueSpec LoadTissue(YamlMap& map);
 // io/scenario_output.cc: the `snapshots` and `video` sections.
 SnapshotSpec LoadSnapshots(YamlMap& shots, double duration_s);
 VideoSpec LoadVideo(YamlMap& video, double control_rate_hz);
+// render: {quality: draft | normal | high}.
+render::RenderQuality LoadRenderQuality(YamlMap& render);
 
 // io/scenario_controllers.cc: the `controllers` list; without one, an fkm_monitor with its
 // defaults.

@@ -165,7 +165,7 @@ Mp4Encoder::Mp4Encoder(std::string path, const VideoFormat& format)
       fmt::format("{}", format.fps), "-i", "pipe:0",
       // the output: H.264 in an MP4 every player reads, one encoding thread (the simulation
       // and the renderer have the other cores)
-      "-an", "-c:v", "libx264", "-preset", "veryfast", "-crf", std::to_string(format.crf),
+      "-an", "-c:v", "libx264", "-preset", format.preset, "-crf", std::to_string(format.crf),
       "-pix_fmt", "yuv420p", "-threads", "1", "-movflags", "+faststart", "-f", "mp4",
       // absolute: a path ffmpeg cannot read as an option (`-y/...`) or a protocol (`file:`)
       std::filesystem::absolute(part_path_).string()};

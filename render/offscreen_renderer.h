@@ -14,11 +14,11 @@ namespace spmtwin::render {
 class OffscreenRenderer final : public FrameRenderer {
  public:
   // Creates the OSMesa context and MuJoCo's scene and render context for `model`, with an
-  // offscreen buffer of at least width x height pixels. Throws std::runtime_error when the
-  // GL context or MuJoCo's offscreen buffer cannot be made. `multisamples`: antialiasing
-  // samples per pixel, kModelMultisamples for the model's own.
+  // offscreen buffer of exactly width x height pixels, drawing as `settings` say. Throws
+  // std::runtime_error when the size is above the model's <visual><global offwidth
+  // offheight>, or the GL context or MuJoCo's offscreen buffer cannot be made.
   OffscreenRenderer(const mjModel* model, int width, int height,
-                    int multisamples = kModelMultisamples);
+                    const RenderSettings& settings = SettingsFor(kDefaultRenderQuality, false));
   ~OffscreenRenderer() override;
   OffscreenRenderer(const OffscreenRenderer&) = delete;
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
@@ -30,6 +30,7 @@ class OffscreenRenderer final : public FrameRenderer {
 
   int width() const override;
   int height() const override;
+  Phases last_phases() const override;
 
  private:
   struct Impl;

@@ -21,7 +21,7 @@ struct FileCloser {
 
 }  // namespace
 
-void WritePng(const RgbImage& image, const std::string& path, int compression) {
+void WritePng(const RgbImage& image, const std::string& path, int compression, bool all_filters) {
   std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "wb"));
   if (!file) throw std::runtime_error(path + ": cannot open the file for writing");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, PngError, nullptr);
@@ -29,6 +29,7 @@ void WritePng(const RgbImage& image, const std::string& path, int compression) {
   try {
     png_init_io(png, file.get());
     png_set_compression_level(png, compression);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, all_filters ? PNG_ALL_FILTERS : PNG_FILTER_UP);
     png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
                  static_cast<png_uint_32>(image.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);

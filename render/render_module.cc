@@ -7,11 +7,15 @@ namespace spmtwin::render {
 namespace {
 
 std::unique_ptr<FrameRenderer> MakeRenderer(const mjModel* model, int width, int height,
-                                            int multisamples) {
-  return std::make_unique<OffscreenRenderer>(model, width, height, multisamples);
+                                            const RenderSettings& settings) {
+  return std::make_unique<OffscreenRenderer>(model, width, height, settings);
 }
 
-const RenderModule kModule = {kRenderModuleVersion, MakeRenderer, WritePng, ReadPng};
+void WritePngWith(const RgbImage& image, const std::string& path, const RenderSettings& settings) {
+  WritePng(image, path, settings.png_compression, settings.png_all_filters);
+}
+
+const RenderModule kModule = {kRenderModuleVersion, MakeRenderer, WritePngWith, ReadPng};
 
 }  // namespace
 }  // namespace spmtwin::render

@@ -9,6 +9,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include "render/render_quality.h"
 #include "render/rgb_image.h"
 
 namespace spmtwin::render {
@@ -29,24 +30,27 @@ class FrameRenderer {
                           const TextOverlay& text) = 0;
   virtual int width() const = 0;
   virtual int height() const = 0;
+  // The CPU time of this thread the last Render spent in each phase (ms): MuJoCo's scene
+  // update, the draw (to the end of rasterisation: glFinish), the read-back and row flip.
+  struct Phases {
+    double scene_ms = 0.0, draw_ms = 0.0, read_ms = 0.0;
+  };
+  virtual Phases last_phases() const = 0;
 };
 
-// make_renderer: the model's own antialiasing.
-inline constexpr int kModelMultisamples = -1;
-
 // Changes whenever RenderModule or the types it uses change.
-inline constexpr int kRenderModuleVersion = 2;
+inline constexpr int kRenderModuleVersion = 3;
 
 // What the module exports. Every function throws std::runtime_error naming what failed.
 struct RenderModule {
   int version = kRenderModuleVersion;  // first, so that any version can read it
-  // An offscreen renderer of width x height pixels for `model` (not owned), antialiased
-  // with `multisamples` samples per pixel (kModelMultisamples: the model's
-  // <visual><quality offsamples>; 0 renders about 2.5x faster in software GL).
+  // An offscreen renderer of width x height pixels for `model` (not owned), drawing as
+  // `settings` say (multisampling, skybox, shadows, reflections; render/render_quality.h).
   std::unique_ptr<FrameRenderer> (*make_renderer)(const mjModel* model, int width, int height,
-                                                  int multisamples) = nullptr;
-  // Writes `image` to `path`; `compression` is zlib's level (1 fast .. 9 small).
-  void (*write_png)(const RgbImage& image, const std::string& path, int compression) = nullptr;
+                                                  const RenderSettings& settings) = nullptr;
+  // Writes `image` to `path` with `settings`' PNG compression and filters.
+  void (*write_png)(const RgbImage& image, const std::string& path,
+                    const RenderSettings& settings) = nullptr;
   // Reads an 8-bit RGB or RGBA PNG (alpha dropped).
   RgbImage (*read_png)(const std::string& path) = nullptr;
 };

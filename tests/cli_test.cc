@@ -289,6 +289,7 @@ TEST(Cli, RunSetChangesTheScenarioAndTheSummarySaysSo) {
       {"hand.sed=1", scenario + ": hand.sed: unknown key"},
       {"controllers[0].params.methods=[fastest]",
        "controllers[0].params.methods: unknown method 'fastest'"},
+      {"render.quality=ultra", "render.quality: unknown quality 'ultra'"},
   };
   // One KEY=VALUE per --set, so the scenario may come after; a second word is refused.
   EXPECT_EQ(

@@ -116,6 +116,37 @@ TEST_F(Rendering, ThePlatformIsWhereTheCameraMustSeeIt) {
   }
 }
 
+// Each quality level draws a whole image of the size asked, written as a PNG that reads back
+// the same; the levels differ where they should.
+TEST_F(Rendering, EveryQualityGivesAValidPngOfTheSizeAsked) {
+  DataPtr data(mj_makeData(model_));
+  const MasterBinding binding(model_);
+  ASSERT_TRUE(binding.SetPose(model_, data.get(), kin::MasterGeometry::Default(),
+                              kin::RotationFromTiltTorsion(0.3, 0.5, 0.6)));
+  std::vector<RgbImage> images;
+  for (const auto quality : {render::RenderQuality::kDraft, render::RenderQuality::kNormal,
+                             render::RenderQuality::kHigh}) {
+    const render::RenderSettings settings = render::SettingsFor(quality, /*video=*/false);
+    OffscreenRenderer renderer(model_, 320, 240, settings);
+    const RgbImage image = renderer.Render(data.get(), "oblique", {});
+    ASSERT_EQ(image.width, 320);
+    ASSERT_EQ(image.height, 240);
+    ASSERT_EQ(image.pixels.size(), 320u * 240u * 3u);
+    EXPECT_GT(Variance(image), 200.0) << render::ToString(quality);
+    const std::string path = ::testing::TempDir() + "/spmtwin_quality_" +
+                             render::ToString(quality) + std::to_string(getpid()) + ".png";
+    WritePng(image, path, settings.png_compression, settings.png_all_filters);
+    const RgbImage back = ReadPng(path);
+    std::filesystem::remove(path);
+    EXPECT_EQ(back.width, 320);
+    EXPECT_EQ(back.height, 240);
+    EXPECT_EQ(back.pixels, image.pixels) << render::ToString(quality);
+    images.push_back(image);
+  }
+  EXPECT_NE(images[0].pixels, images[1].pixels);  // facets and antialiased edges
+  EXPECT_NE(images[1].pixels, images[2].pixels);  // shadows and 8x multisampling
+}
+
 TEST_F(Rendering, UnknownCameraAndOversizedImageAreRefused) {
   DataPtr data(mj_makeData(model_));
   mj_forward(model_, data.get());

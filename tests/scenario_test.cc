@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -137,6 +138,18 @@ std::string ErrorOf(const std::string& text) {
   }
 }
 
+TEST_F(ScenarioRun, TheRenderQualityIsReadAndNormalByDefault) {
+  const fs::path dir = testing::FreshTestDir();
+  EXPECT_EQ(LoadScenario(Write(dir, "plain.yaml", ShortScenario())).render_quality,
+            render::RenderQuality::kNormal);
+  for (const auto quality :
+       {render::RenderQuality::kDraft, render::RenderQuality::kNormal, render::RenderQuality::kHigh}) {
+    const std::string text =
+        ShortScenario(fmt::format("render: {{quality: {}}}\n", render::ToString(quality)));
+    EXPECT_EQ(LoadScenario(Write(dir, "q.yaml", text)).render_quality, quality);
+  }
+}
+
 TEST_F(ScenarioRun, BadFilesGiveClearErrors) {
   struct Case {
     std::string text, expected;
@@ -189,6 +202,10 @@ TEST_F(ScenarioRun, BadFilesGiveClearErrors) {
        "snapshots.times_s: 3 s is outside [0, duration_s]"},
       {ShortScenario("snapshots: {times_s: [0], width: 5000}\n"),
        "snapshots.width: must be an integer in [16, 1280] px"},
+      {ShortScenario("render: {quality: ultra}\n"),
+       "render.quality: unknown quality 'ultra': expected draft, normal or high"},
+      {ShortScenario("render: {quality: [draft]}\n"), "render.quality: "},
+      {ShortScenario("render: {shadows: true}\n"), "render.shadows: unknown key"},
       {"model: " + kModel + "\nhand: {kind: random, seed: 1, segment_s: 1}\n",
        "missing key 'duration_s'"},
       {"duration_s: [2\n", "not valid YAML"},

@@ -60,6 +60,7 @@ struct RenderOptions {
   std::string model, geometry, pose, qpos_file, camera = "oblique", out;
   int width = 640, height = 480;
   int repeat = 1;
+  std::string quality = render::ToString(render::kDefaultRenderQuality);
 };
 
 // "w,x,y,z" or "w x y z".
@@ -113,8 +114,10 @@ int RunRender(const RenderOptions& options) {
   }
   const auto start = std::chrono::steady_clock::now();
   const render::RenderModule& module = sim::LoadRenderModule();
+  const render::RenderSettings settings =
+      render::SettingsFor(*render::ParseRenderQuality(options.quality), /*video=*/false);
   const std::unique_ptr<render::FrameRenderer> renderer =
-      module.make_renderer(model.get(), options.width, options.height, render::kModelMultisamples);
+      module.make_renderer(model.get(), options.width, options.height, settings);
   const double setup_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   std::vector<double> times_ms;
@@ -122,7 +125,7 @@ int RunRender(const RenderOptions& options) {
   for (int i = 0; i < options.repeat; ++i) {
     const auto begin = std::chrono::steady_clock::now();
     image = renderer->Render(data.get(), options.camera, {});
-    sim::WritePngFile(module, image, options.out);
+    sim::WritePngFile(module, image, options.out, settings);
     times_ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin)
             .count());
@@ -261,6 +264,11 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
                    "Render N times and report the median time (a benchmark of the renderer)")
       ->default_str("1")
       ->check(CLI::Range(1, 1000));
+  render
+      ->add_option("--quality", render_options->quality,
+                   "draft, normal or high: a scenario's render.quality (docs/rendering.md)")
+      ->default_str(render::ToString(render::kDefaultRenderQuality))
+      ->check(CLI::IsMember({"draft", "normal", "high"}));
   render->get_option("--pose")->excludes("--qpos");
   render->callback([render_options, &exit_code] {
     exit_code = Guarded([&] { return RunRender(*render_options); });

@@ -75,10 +75,10 @@ const render::RenderModule& LoadRenderModule() {
 }
 
 void WritePngFile(const render::RenderModule& module, const render::RgbImage& image,
-                  const std::string& path) {
+                  const std::string& path, const render::RenderSettings& settings) {
   const std::string temporary = path + ".tmp-" + std::to_string(getpid());
   try {
-    module.write_png(image, temporary, 3);
+    module.write_png(image, temporary, settings);
   } catch (const std::exception& error) {
     std::remove(temporary.c_str());
     throw io::OutputError(path, error.what());

@@ -14,8 +14,8 @@ namespace spmtwin::sim {
 const render::RenderModule& LoadRenderModule();
 
 // Writes `image` to `path` through the module, under a temporary name renamed when whole
-// (a reader never sees half an image). Throws io::OutputError.
+// (a reader never sees half an image), with `settings`' compression. Throws io::OutputError.
 void WritePngFile(const render::RenderModule& module, const render::RgbImage& image,
-                  const std::string& path);
+                  const std::string& path, const render::RenderSettings& settings);
 
 }  // namespace spmtwin::sim

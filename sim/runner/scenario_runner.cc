@@ -71,8 +71,8 @@ class Progress {
 // these, is stopped before the twin's model goes.
 struct RunOutputs {
   RunOutputs(const io::Scenario& scenario, const fs::path& dir, bool images)
-      : snapshots(scenario.snapshots, dir, images, worker),
-        video(scenario.video, dir, images, worker) {}
+      : snapshots(scenario.snapshots, scenario.render_quality, dir, images, worker),
+        video(scenario.video, scenario.render_quality, dir, images, worker) {}
   RenderWorker worker;
   Snapshotter snapshots;
   VideoRecorder video;

@@ -22,9 +22,13 @@ double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 
 }  // namespace
 
-Snapshotter::Snapshotter(const io::SnapshotSpec& spec, std::filesystem::path dir, bool enabled,
-                         RenderWorker& worker)
-    : spec_(spec), dir_(std::move(dir)), enabled_(enabled), worker_(worker) {}
+Snapshotter::Snapshotter(const io::SnapshotSpec& spec, render::RenderQuality quality,
+                         std::filesystem::path dir, bool enabled, RenderWorker& worker)
+    : spec_(spec),
+      settings_(render::SettingsFor(quality, /*video=*/false)),
+      dir_(std::move(dir)),
+      enabled_(enabled),
+      worker_(worker) {}
 
 Snapshotter::~Snapshotter() = default;
 
@@ -38,7 +42,7 @@ void Snapshotter::TakeDue(const mjModel* model, const mjData* data, double time_
                        const auto start = Clock::now();
                        module_ = &LoadRenderModule();
                        renderer_ = module_->make_renderer(m, spec_.width, spec_.height,
-                                                          render::kModelMultisamples);
+                                                          settings_);
                        setup_ms_ = 1e3 * Seconds(Clock::now() - start);
                      }
                      for (const std::string& camera : spec_.cameras) {
@@ -46,7 +50,7 @@ void Snapshotter::TakeDue(const mjModel* model, const mjData* data, double time_
                        const render::RgbImage image = renderer_->Render(posed, camera, {});
                        const std::string file =
                            fmt::format("snapshot_{}_t{:07.3f}s.png", camera, time_s);
-                       WritePngFile(*module_, image, (dir_ / file).string());
+                       WritePngFile(*module_, image, (dir_ / file).string(), settings_);
                        shot_ms_.push_back(1e3 * Seconds(Clock::now() - shot_start));
                        files_.push_back(file);
                      }

@@ -19,9 +19,10 @@ namespace spmtwin::sim {
 
 class Snapshotter {
  public:
-  // Snapshots of `spec` into `dir`, drawn by `worker`; none at all when `enabled` is false.
-  Snapshotter(const io::SnapshotSpec& spec, std::filesystem::path dir, bool enabled,
-              RenderWorker& worker);
+  // Snapshots of `spec` into `dir` at `quality`, drawn by `worker`; none at all when
+  // `enabled` is false.
+  Snapshotter(const io::SnapshotSpec& spec, render::RenderQuality quality,
+              std::filesystem::path dir, bool enabled, RenderWorker& worker);
   ~Snapshotter();
 
   // Sends the snapshots asked at or before `time_s` not taken yet to the worker (the state
@@ -35,6 +36,7 @@ class Snapshotter {
 
  private:
   const io::SnapshotSpec& spec_;
+  render::RenderSettings settings_;
   std::filesystem::path dir_;
   bool enabled_;
   RenderWorker& worker_;

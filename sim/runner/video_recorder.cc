@@ -25,9 +25,15 @@ bool EndsWith(const std::string& text, std::string_view suffix) {
 
 }  // namespace
 
-VideoRecorder::VideoRecorder(const io::VideoSpec& spec, std::filesystem::path dir, bool enabled,
-                             RenderWorker& worker)
-    : spec_(spec), dir_(std::move(dir)), enabled_(enabled && spec.enabled), worker_(worker) {}
+VideoRecorder::VideoRecorder(const io::VideoSpec& spec, render::RenderQuality quality,
+                             std::filesystem::path dir, bool enabled, RenderWorker& worker)
+    : spec_(spec),
+      settings_(render::SettingsFor(quality, /*video=*/true)),
+      dir_(std::move(dir)),
+      enabled_(enabled && spec.enabled),
+      worker_(worker) {
+  if (spec.multisamples) settings_.multisamples = *spec.multisamples;
+}
 
 VideoRecorder::~VideoRecorder() = default;  // each unfinished encoder removes its file
 
@@ -72,8 +78,9 @@ void VideoRecorder::Draw(const mjModel* model, const mjData* posed, const Frame&
   const auto start = Clock::now();
   if (!renderer_) {
     module_ = &LoadRenderModule();
-    renderer_ = module_->make_renderer(model, spec_.width, spec_.height, spec_.multisamples);
-    const io::VideoFormat format{spec_.width, spec_.height, spec_.fps, spec_.crf};
+    renderer_ = module_->make_renderer(model, spec_.width, spec_.height, settings_);
+    const io::VideoFormat format{spec_.width, spec_.height, spec_.fps, spec_.crf,
+                                 settings_.x264_preset};
     for (const std::string& camera : spec_.cameras) {
       encoders_.push_back(std::make_unique<io::Mp4Encoder>(
           (dir_ / fmt::format("video_{}.mp4", camera)).string(), format));

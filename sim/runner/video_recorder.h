@@ -23,9 +23,10 @@ namespace spmtwin::sim {
 
 class VideoRecorder {
  public:
-  // The video of `spec` into `dir`, drawn by `worker`; nothing at all when `enabled` is false.
-  VideoRecorder(const io::VideoSpec& spec, std::filesystem::path dir, bool enabled,
-                RenderWorker& worker);
+  // The video of `spec` into `dir` at `quality` (the spec's multisamples win), drawn by
+  // `worker`; nothing at all when `enabled` is false.
+  VideoRecorder(const io::VideoSpec& spec, render::RenderQuality quality,
+                std::filesystem::path dir, bool enabled, RenderWorker& worker);
   ~VideoRecorder();  // an unfinished video is removed
 
   // At every control tick, after its log row: the frame when one is due.
@@ -51,6 +52,7 @@ class VideoRecorder {
   render::TextOverlay Overlay(const Frame& frame) const;
 
   const io::VideoSpec& spec_;
+  render::RenderSettings settings_;
   std::filesystem::path dir_;
   bool enabled_;
   RenderWorker& worker_;
