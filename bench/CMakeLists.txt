@@ -17,3 +17,8 @@ add_executable(render_profile render_profile.cc)
 target_link_libraries(render_profile PRIVATE spmtwin::runner spmtwin::sim fmt::fmt spmtwin_warnings)
 target_include_directories(render_profile PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(render_profile spmtwin_render)
+
+# One snapshot and one video frame per quality level (`render_benchmark`).
+add_executable(render_benchmark render_benchmark.cc)
+target_link_libraries(render_benchmark PRIVATE spmtwin::render spmtwin::sim benchmark::benchmark spmtwin_warnings)
+target_compile_definitions(render_benchmark PRIVATE SPMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -25,6 +25,7 @@ double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 Snapshotter::Snapshotter(const io::SnapshotSpec& spec, render::RenderQuality quality,
                          std::filesystem::path dir, bool enabled, RenderWorker& worker)
     : spec_(spec),
+      quality_(quality),
       settings_(render::SettingsFor(quality, /*video=*/false)),
       dir_(std::move(dir)),
       enabled_(enabled),
@@ -65,6 +66,7 @@ void Snapshotter::Summarize(SummaryWriter& summary) const {
   summary.Number("max_ms",
                  shot_ms_.empty() ? 0.0 : *std::max_element(shot_ms_.begin(), shot_ms_.end()));
   summary.Number("renderer_setup_ms", setup_ms_);
+  summary.Text("quality", render::ToString(quality_));
   summary.EndObject();
 }
 

@@ -30,12 +30,13 @@ class Snapshotter {
   // module, the renderer or a file failed.
   void TakeDue(const mjModel* model, const mjData* data, double time_s);
 
-  // summary.json: `snapshots` (files, median_ms, max_ms, renderer_setup_ms). Once the
+  // summary.json: `snapshots` (files, median_ms, max_ms, renderer_setup_ms, quality). Once the
   // worker has finished.
   void Summarize(SummaryWriter& summary) const;
 
  private:
   const io::SnapshotSpec& spec_;
+  render::RenderQuality quality_;
   render::RenderSettings settings_;
   std::filesystem::path dir_;
   bool enabled_;

@@ -28,6 +28,7 @@ bool EndsWith(const std::string& text, std::string_view suffix) {
 VideoRecorder::VideoRecorder(const io::VideoSpec& spec, render::RenderQuality quality,
                              std::filesystem::path dir, bool enabled, RenderWorker& worker)
     : spec_(spec),
+      quality_(quality),
       settings_(render::SettingsFor(quality, /*video=*/true)),
       dir_(std::move(dir)),
       enabled_(enabled && spec.enabled),
@@ -135,6 +136,7 @@ void VideoRecorder::Summarize(SummaryWriter& summary) const {
   summary.Integer("height", spec_.height);
   summary.Texts("cameras", spec_.cameras);
   summary.Number("median_frame_ms", kin::Median(frame_ms_));
+  summary.Text("quality", render::ToString(quality_));
   summary.EndObject();
 }
 

@@ -40,7 +40,8 @@ class VideoRecorder {
 
   // CPU time of the encoders that have ended (s).
   double encoder_cpu_seconds() const { return encoder_cpu_s_; }
-  // summary.json: `video` (files, frames, fps, size, sidecar, median_frame_ms, status).
+  // summary.json: `video` (files, frames, fps, size, sidecar, median_frame_ms, status,
+  // quality).
   void Summarize(SummaryWriter& summary) const;
 
  private:
@@ -52,6 +53,7 @@ class VideoRecorder {
   render::TextOverlay Overlay(const Frame& frame) const;
 
   const io::VideoSpec& spec_;
+  render::RenderQuality quality_;
   render::RenderSettings settings_;
   std::filesystem::path dir_;
   bool enabled_;

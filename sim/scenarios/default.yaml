@@ -36,6 +36,8 @@ snapshots:
   width: 640
   height: 480
 # A video (one H.264 MP4 per camera, ffmpeg; docs/rendering.md): uncomment to have one. It costs
-# ~35 ms of CPU per 640x480 frame and camera, drawn off the simulation's thread.
+# ~25 ms of CPU per 640x480 frame and camera, drawn off the simulation's thread.
 # video: {fps: 30, cameras: [oblique], size: [640, 480]}
+# What pictures cost and look like (docs/rendering.md, "Quality"): draft | normal | high.
+# render: {quality: normal}
 output: out/default
