@@ -23,18 +23,21 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 scenario=$root/sim/scenarios/default.yaml
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-declare -A cases=(
-  [none]="--set snapshots.times_s=[]"
-  [snapshots]=""
-  [video]="--set snapshots.times_s=[] --set video={fps:\ 30,\ cameras:\ [oblique],\ size:\ [640,\ 480]}"
-)
+# The settings of each case.
+case_args() {
+  case $1 in
+    none) args=(--set 'snapshots.times_s=[]') ;;
+    snapshots) args=() ;;
+    video) args=(--set 'snapshots.times_s=[]' --set 'video={fps: 30, cameras: [oblique], size: [640, 480]}') ;;
+  esac
+}
 echo "$(lscpu | sed -n 's/^Model name: *//p'), $(nproc) cores, $(date -u +%F)"
 for case in none snapshots video; do
   for ((i = 0; i < repeats; i++)); do
     index=0
     for program in "$@"; do
       index=$((index + 1))
-      eval "args=(${cases[$case]})"
+      case_args "$case"
       /usr/bin/time -f "%U %S %e %M" -o "$work/time" "$program" run "$scenario" --quiet \
         --overwrite --out "$work/out" "${args[@]}" "${extra[@]}" >/dev/null 2>"$work/err" ||
         { cat "$work/err" >&2; exit 1; }
