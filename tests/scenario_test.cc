@@ -75,6 +75,11 @@ TEST_F(ScenarioRun, EveryMethodTracksTheGroundTruth) {
   EXPECT_EQ(json["status"], "ok");
   EXPECT_DOUBLE_EQ(json["methods"]["serial"]["max_error_rad"].get<double>(), worst);
   EXPECT_GT(json["sim_seconds_per_wall_second"].get<double>(), 0.0);
+  // The whole run (loading, the wait for images) is slower than its physics loop alone.
+  EXPECT_GT(json["run_sim_seconds_per_wall_second"].get<double>(), 0.0);
+  EXPECT_LT(json["run_sim_seconds_per_wall_second"].get<double>(),
+            json["sim_seconds_per_wall_second"].get<double>());
+  EXPECT_GE(json["render_wait_s"].get<double>(), 0.0);
 }
 
 TEST_F(ScenarioRun, SnapshotsAreWrittenAtTheirTimes) {
@@ -89,6 +94,7 @@ TEST_F(ScenarioRun, SnapshotsAreWrittenAtTheirTimes) {
       "snapshot_front_t000.000s.png", "snapshot_top_t000.000s.png", "snapshot_front_t002.000s.png",
       "snapshot_top_t002.000s.png"};
   EXPECT_EQ(summary.json["snapshots"]["files"].get<std::vector<std::string>>(), expected);
+  EXPECT_EQ(summary.json["snapshots"]["quality"], "normal");
   for (const std::string& file : expected)
     EXPECT_TRUE(fs::is_regular_file(dir / "out" / file)) << file;
   EXPECT_GT(summary.json["snapshots"]["median_ms"].get<double>(), 0.0);

@@ -168,9 +168,12 @@ int RunRun(const RunOptions& options) {
       sim::RunScenario(std::move(twin), out, options.quiet ? nullptr : stderr, run_options);
   if (!options.quiet) {
     fmt::print(stderr,
-               "spmtwin run {}: {} after {:.3f} s simulated ({} ticks), {:.1f}x real time\n",
+               "spmtwin run {}: {} after {:.3f} s simulated ({} ticks), {:.1f}x real time "
+               "(physics), {:.1f}x with the images ({:.2f} s waiting for them at the end)\n",
                scenario.name, sim::ToString(summary.status), summary.simulated_s, summary.ticks,
-               summary.sim_seconds_per_wall_second);
+               summary.sim_seconds_per_wall_second,
+               summary.wall_s > 0 ? summary.simulated_s / summary.wall_s : 0.0,
+               summary.render_wait_s);
     for (const sim::MethodFigures& m : sim::MethodFiguresOf(summary.json)) {
       fmt::print(
           stderr,
@@ -185,8 +188,9 @@ int RunRun(const RunOptions& options) {
     fmt::print(stderr, "{} snapshots (median {:.0f} ms); ", j["snapshots"]["files"].size(),
                j["snapshots"]["median_ms"].get<double>());
     if (j.contains("video")) {
-      fmt::print(stderr, "video: {} frames, {} files; ", j["video"]["frames"].get<long>(),
-                 j["video"]["files"].size());
+      const std::size_t files = j["video"]["files"].size();
+      fmt::print(stderr, "video: {} frames, {} file{}; ", j["video"]["frames"].get<long>(), files,
+                 files == 1 ? "" : "s");
     }
     fmt::print(stderr, "CPU {:.2f} s; outputs in {}\n", j["cpu_s"]["total"].get<double>(), out);
   }

@@ -1,5 +1,6 @@
 #include "sim/runner/render_worker.h"
 
+#include <chrono>
 #include <stdexcept>
 
 #include "io/cpu_time.h"
@@ -36,9 +37,16 @@ void RenderWorker::Submit(const mjModel* model, DrawableState state, Task task) 
   wake_.notify_one();
 }
 
-void RenderWorker::Finish() {
+void RenderWorker::Finish(const std::function<void(std::size_t left)>& waiting) {
   std::unique_lock lock(mutex_);
-  idle_.wait(lock, [this] { return (jobs_.empty() && !running_job_) || error_; });
+  const auto done = [this] { return (jobs_.empty() && !running_job_) || error_; };
+  while (!idle_.wait_for(lock, std::chrono::seconds(1), done)) {
+    if (!waiting) continue;
+    const std::size_t left = jobs_.size() + (running_job_ ? 1 : 0);
+    lock.unlock();
+    waiting(left);
+    lock.lock();
+  }
   if (error_) std::rethrow_exception(error_);
 }
 

@@ -41,8 +41,9 @@ class RenderWorker {
   // worker: later tasks are dropped, Finish rethrows.
   using Task = std::function<void(const mjModel* model, const mjData* posed)>;
   void Submit(const mjModel* model, DrawableState state, Task task);
-  // Waits until every task submitted has run; rethrows the first task's exception.
-  void Finish();
+  // Waits until every task submitted has run; rethrows the first task's exception. While it
+  // waits, `waiting` (when given) is called about every second with the tasks left.
+  void Finish(const std::function<void(std::size_t left)>& waiting = {});
   // Drops the tasks not started and waits for the one running (a stopped run).
   void Abort();
 

@@ -130,8 +130,15 @@ void Record(const io::Scenario& scenario, Twin& twin, const fs::path& dir,
     outputs.worker.Abort();  // stop means stop: the images not drawn yet are dropped
     outputs.video.Abort("the run was interrupted");
   } else {  // ok, or diverged: the images up to where it stopped
-    outputs.worker.Finish();
+    const auto wait_start = Clock::now();
+    outputs.worker.Finish([&](std::size_t left) {
+      if (progress == nullptr) return;
+      fmt::print(progress, "spmtwin run {}: simulation done; drawing, {} images left\n",
+                 scenario.name, left);
+      std::fflush(progress);
+    });
     outputs.video.Finish();
+    summary.render_wait_s = Seconds(Clock::now() - wait_start);
   }
 }
 
@@ -187,6 +194,9 @@ nlohmann::ordered_json SummaryDocument(const io::Scenario& scenario, const RunSu
   j.Integer("ticks", r.ticks);
   j.Number("wall_s", r.wall_s);
   j.Number("sim_seconds_per_wall_second", r.sim_seconds_per_wall_second);
+  // The whole run's pace beside the physics loop's: images drawn after the loop count here.
+  j.Number("run_sim_seconds_per_wall_second", r.wall_s > 0 ? r.simulated_s / r.wall_s : 0.0);
+  j.Number("render_wait_s", r.render_wait_s);
   // Where the run's CPU went (s): the thread that loaded and simulated, the render worker,
   // the video encoders (their own processes).
   j.BeginObject("cpu_s");

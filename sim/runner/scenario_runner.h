@@ -71,6 +71,7 @@ struct RunSummary {
   double loop_cpu_s = 0.0;  // CPU of the thread that loaded and ran it
   double sim_seconds_per_wall_second =
       0.0;                       // stepping, control and logging (images drawn elsewhere)
+  double render_wait_s = 0.0;    // after the loop, waiting for the images still to draw
   nlohmann::ordered_json json;   // what summary.json holds
   bool summary_written = false;  // summary.json is in place, whole
   bool ok() const { return status == RunStatus::kOk; }
