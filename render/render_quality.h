@@ -59,7 +59,9 @@ inline RenderSettings SettingsFor(RenderQuality quality, bool video) {
       break;
     case RenderQuality::kNormal:
       s.multisamples = video ? 0 : 4;
-      s.x264_preset = "ultrafast";
+      // ultrafast saves a third of the encoding (0.37 s of a 300-frame video's 8.4 s) but
+      // writes files 3.8x larger (no CABAC, no B-frames): veryfast, as before, here.
+      s.x264_preset = "veryfast";
       break;
     case RenderQuality::kHigh:
       s.multisamples = video ? 4 : 8;
