@@ -33,6 +33,7 @@ namespace fs = std::filesystem;
 // merged table, bit for bit, however it was sharded.
 bool IsWallClock(const std::string& name) {
   return name == "wall_s" || name == "sim_seconds_per_wall_second" ||
+         name == "run_sim_seconds_per_wall_second" || name == "render_wait_s" ||
          (name.size() > 9 && name.compare(name.size() - 9, 9, "_solve_ns") == 0);
 }
 
