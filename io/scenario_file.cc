@@ -175,6 +175,10 @@ Scenario LoadScenarioYaml(const YAML::Node& document, const std::string& path) {
     YamlMap video = file.Map("video");
     s.video = LoadVideo(video, s.control_rate_hz);
   }
+  if (file.Has("render")) {
+    YamlMap render = file.Map("render");
+    s.render_quality = LoadRenderQuality(render);
+  }
   LoadSensorSections(file, s);
   // A device seed the file gives draws the whole device, its sensors' part included.
   if (s.device.seed_given) s.sensors.device_seed = s.device.seed;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -74,6 +75,11 @@ TEST_F(ScenarioRun, EveryMethodTracksTheGroundTruth) {
   EXPECT_EQ(json["status"], "ok");
   EXPECT_DOUBLE_EQ(json["methods"]["serial"]["max_error_rad"].get<double>(), worst);
   EXPECT_GT(json["sim_seconds_per_wall_second"].get<double>(), 0.0);
+  // The whole run (loading, the wait for images) is slower than its physics loop alone.
+  EXPECT_GT(json["run_sim_seconds_per_wall_second"].get<double>(), 0.0);
+  EXPECT_LT(json["run_sim_seconds_per_wall_second"].get<double>(),
+            json["sim_seconds_per_wall_second"].get<double>());
+  EXPECT_GE(json["render_wait_s"].get<double>(), 0.0);
 }
 
 TEST_F(ScenarioRun, SnapshotsAreWrittenAtTheirTimes) {
@@ -88,6 +94,7 @@ TEST_F(ScenarioRun, SnapshotsAreWrittenAtTheirTimes) {
       "snapshot_front_t000.000s.png", "snapshot_top_t000.000s.png", "snapshot_front_t002.000s.png",
       "snapshot_top_t002.000s.png"};
   EXPECT_EQ(summary.json["snapshots"]["files"].get<std::vector<std::string>>(), expected);
+  EXPECT_EQ(summary.json["snapshots"]["quality"], "normal");
   for (const std::string& file : expected)
     EXPECT_TRUE(fs::is_regular_file(dir / "out" / file)) << file;
   EXPECT_GT(summary.json["snapshots"]["median_ms"].get<double>(), 0.0);
@@ -134,6 +141,18 @@ std::string ErrorOf(const std::string& text) {
     return "";
   } catch (const io::InputError& error) {
     return error.what();
+  }
+}
+
+TEST_F(ScenarioRun, TheRenderQualityIsReadAndNormalByDefault) {
+  const fs::path dir = testing::FreshTestDir();
+  EXPECT_EQ(LoadScenario(Write(dir, "plain.yaml", ShortScenario())).render_quality,
+            render::RenderQuality::kNormal);
+  for (const auto quality :
+       {render::RenderQuality::kDraft, render::RenderQuality::kNormal, render::RenderQuality::kHigh}) {
+    const std::string text =
+        ShortScenario(fmt::format("render: {{quality: {}}}\n", render::ToString(quality)));
+    EXPECT_EQ(LoadScenario(Write(dir, "q.yaml", text)).render_quality, quality);
   }
 }
 
@@ -189,6 +208,10 @@ TEST_F(ScenarioRun, BadFilesGiveClearErrors) {
        "snapshots.times_s: 3 s is outside [0, duration_s]"},
       {ShortScenario("snapshots: {times_s: [0], width: 5000}\n"),
        "snapshots.width: must be an integer in [16, 1280] px"},
+      {ShortScenario("render: {quality: ultra}\n"),
+       "render.quality: unknown quality 'ultra': expected draft, normal or high"},
+      {ShortScenario("render: {quality: [draft]}\n"), "render.quality: "},
+      {ShortScenario("render: {shadows: true}\n"), "render.shadows: unknown key"},
       {"model: " + kModel + "\nhand: {kind: random, seed: 1, segment_s: 1}\n",
        "missing key 'duration_s'"},
       {"duration_s: [2\n", "not valid YAML"},

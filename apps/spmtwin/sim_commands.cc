@@ -61,6 +61,7 @@ struct RenderOptions {
   std::string model, geometry, pose, qpos_file, camera = "oblique", out;
   int width = 640, height = 480;
   int repeat = 1;
+  std::string quality = render::ToString(render::kDefaultRenderQuality);
 };
 
 // "w,x,y,z" or "w x y z".
@@ -114,8 +115,10 @@ int RunRender(const RenderOptions& options) {
   }
   const auto start = std::chrono::steady_clock::now();
   const render::RenderModule& module = sim::LoadRenderModule();
+  const render::RenderSettings settings =
+      render::SettingsFor(*render::ParseRenderQuality(options.quality), /*video=*/false);
   const std::unique_ptr<render::FrameRenderer> renderer =
-      module.make_renderer(model.get(), options.width, options.height, render::kModelMultisamples);
+      module.make_renderer(model.get(), options.width, options.height, settings);
   const double setup_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   std::vector<double> times_ms;
@@ -123,7 +126,7 @@ int RunRender(const RenderOptions& options) {
   for (int i = 0; i < options.repeat; ++i) {
     const auto begin = std::chrono::steady_clock::now();
     image = renderer->Render(data.get(), options.camera, {});
-    sim::WritePngFile(module, image, options.out);
+    sim::WritePngFile(module, image, options.out, settings);
     times_ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin)
             .count());
@@ -210,9 +213,12 @@ int RunRun(const RunOptions& options) {
               : sim::RunScenario(std::move(twin), out, progress, run_options);
   if (!options.quiet) {
     fmt::print(stderr,
-               "spmtwin run {}: {} after {:.3f} s simulated ({} ticks), {:.1f}x real time\n",
+               "spmtwin run {}: {} after {:.3f} s simulated ({} ticks), {:.1f}x real time "
+               "(physics), {:.1f}x with the images ({:.2f} s waiting for them at the end)\n",
                scenario.name, sim::ToString(summary.status), summary.simulated_s, summary.ticks,
-               summary.sim_seconds_per_wall_second);
+               summary.sim_seconds_per_wall_second,
+               summary.wall_s > 0 ? summary.simulated_s / summary.wall_s : 0.0,
+               summary.render_wait_s);
     for (const sim::MethodFigures& m : sim::MethodFiguresOf(summary.json)) {
       fmt::print(
           stderr,
@@ -228,8 +234,9 @@ int RunRun(const RunOptions& options) {
     fmt::print(stderr, "{} snapshots (median {:.0f} ms); ", j["snapshots"]["files"].size(),
                j["snapshots"]["median_ms"].get<double>());
     if (j.contains("video")) {
-      fmt::print(stderr, "video: {} frames, {} files; ", j["video"]["frames"].get<long>(),
-                 j["video"]["files"].size());
+      const std::size_t files = j["video"]["files"].size();
+      fmt::print(stderr, "video: {} frames, {} file{}; ", j["video"]["frames"].get<long>(), files,
+                 files == 1 ? "" : "s");
     }
     fmt::print(stderr, "CPU {:.2f} s; outputs in {}\n", j["cpu_s"]["total"].get<double>(), out);
   }
@@ -307,6 +314,11 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
                    "Render N times and report the median time (a benchmark of the renderer)")
       ->default_str("1")
       ->check(CLI::Range(1, 1000));
+  render
+      ->add_option("--quality", render_options->quality,
+                   "draft, normal or high: a scenario's render.quality (docs/rendering.md)")
+      ->default_str(render::ToString(render::kDefaultRenderQuality))
+      ->check(CLI::IsMember({"draft", "normal", "high"}));
   render->get_option("--pose")->excludes("--qpos");
   render->callback([render_options, &exit_code] {
     exit_code = Guarded([&] { return RunRender(*render_options); });

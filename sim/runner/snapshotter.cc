@@ -22,9 +22,14 @@ double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 
 }  // namespace
 
-Snapshotter::Snapshotter(const io::SnapshotSpec& spec, std::filesystem::path dir, bool enabled,
-                         RenderWorker& worker)
-    : spec_(spec), dir_(std::move(dir)), enabled_(enabled), worker_(worker) {}
+Snapshotter::Snapshotter(const io::SnapshotSpec& spec, render::RenderQuality quality,
+                         std::filesystem::path dir, bool enabled, RenderWorker& worker)
+    : spec_(spec),
+      quality_(quality),
+      settings_(render::SettingsFor(quality, /*video=*/false)),
+      dir_(std::move(dir)),
+      enabled_(enabled),
+      worker_(worker) {}
 
 Snapshotter::~Snapshotter() = default;
 
@@ -38,7 +43,7 @@ void Snapshotter::TakeDue(const mjModel* model, const mjData* data, double time_
                        const auto start = Clock::now();
                        module_ = &LoadRenderModule();
                        renderer_ = module_->make_renderer(m, spec_.width, spec_.height,
-                                                          render::kModelMultisamples);
+                                                          settings_);
                        setup_ms_ = 1e3 * Seconds(Clock::now() - start);
                      }
                      for (const std::string& camera : spec_.cameras) {
@@ -46,7 +51,7 @@ void Snapshotter::TakeDue(const mjModel* model, const mjData* data, double time_
                        const render::RgbImage image = renderer_->Render(posed, camera, {});
                        const std::string file =
                            fmt::format("snapshot_{}_t{:07.3f}s.png", camera, time_s);
-                       WritePngFile(*module_, image, (dir_ / file).string());
+                       WritePngFile(*module_, image, (dir_ / file).string(), settings_);
                        shot_ms_.push_back(1e3 * Seconds(Clock::now() - shot_start));
                        files_.push_back(file);
                      }
@@ -61,6 +66,7 @@ void Snapshotter::Summarize(SummaryWriter& summary) const {
   summary.Number("max_ms",
                  shot_ms_.empty() ? 0.0 : *std::max_element(shot_ms_.begin(), shot_ms_.end()));
   summary.Number("renderer_setup_ms", setup_ms_);
+  summary.Text("quality", render::ToString(quality_));
   summary.EndObject();
 }
 

@@ -25,9 +25,16 @@ bool EndsWith(const std::string& text, std::string_view suffix) {
 
 }  // namespace
 
-VideoRecorder::VideoRecorder(const io::VideoSpec& spec, std::filesystem::path dir, bool enabled,
-                             RenderWorker& worker)
-    : spec_(spec), dir_(std::move(dir)), enabled_(enabled && spec.enabled), worker_(worker) {}
+VideoRecorder::VideoRecorder(const io::VideoSpec& spec, render::RenderQuality quality,
+                             std::filesystem::path dir, bool enabled, RenderWorker& worker)
+    : spec_(spec),
+      quality_(quality),
+      settings_(render::SettingsFor(quality, /*video=*/true)),
+      dir_(std::move(dir)),
+      enabled_(enabled && spec.enabled),
+      worker_(worker) {
+  if (spec.multisamples) settings_.multisamples = *spec.multisamples;
+}
 
 VideoRecorder::~VideoRecorder() = default;  // each unfinished encoder removes its file
 
@@ -72,8 +79,9 @@ void VideoRecorder::Draw(const mjModel* model, const mjData* posed, const Frame&
   const auto start = Clock::now();
   if (!renderer_) {
     module_ = &LoadRenderModule();
-    renderer_ = module_->make_renderer(model, spec_.width, spec_.height, spec_.multisamples);
-    const io::VideoFormat format{spec_.width, spec_.height, spec_.fps, spec_.crf};
+    renderer_ = module_->make_renderer(model, spec_.width, spec_.height, settings_);
+    const io::VideoFormat format{spec_.width, spec_.height, spec_.fps, spec_.crf,
+                                 settings_.x264_preset};
     for (const std::string& camera : spec_.cameras) {
       encoders_.push_back(std::make_unique<io::Mp4Encoder>(
           (dir_ / fmt::format("video_{}.mp4", camera)).string(), format));
@@ -128,6 +136,7 @@ void VideoRecorder::Summarize(SummaryWriter& summary) const {
   summary.Integer("height", spec_.height);
   summary.Texts("cameras", spec_.cameras);
   summary.Number("median_frame_ms", kin::Median(frame_ms_));
+  summary.Text("quality", render::ToString(quality_));
   summary.EndObject();
 }
 
