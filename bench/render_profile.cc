@@ -3,7 +3,8 @@
 // each phase's CPU time of this thread printed. Run under valgrind --tool=callgrind for the
 // phases inside MuJoCo and Mesa (scripts/render_profile.sh).
 //
-//   render_profile <model.xml> <camera> <width> <height> <frames> <snapshot|video> [quality [multisamples]]
+//   render_profile <model.xml> <camera> <width> <height> <frames> <snapshot|video> [quality
+//   [multisamples]]
 #include <unistd.h>
 
 #include <algorithm>
@@ -66,9 +67,9 @@ int main(int argc, char** argv) {
         video ? render::TextOverlay{"time\nclassic error\nimproved error\nserial error",
                                     "1.234 s\n0.0123 deg\n0.00456 deg\n0.00789 deg"}
               : render::TextOverlay{};
-    const std::string png = (std::filesystem::temp_directory_path() /
-                             fmt::format("render_profile_{}.png", ::getpid()))
-                                .string();
+    const std::string png =
+        (std::filesystem::temp_directory_path() / fmt::format("render_profile_{}.png", ::getpid()))
+            .string();
     std::vector<double> render_ms, png_ms, scene_ms, draw_ms, read_ms;
     for (int i = 0; i < frames; ++i) {
       data->time = 0.01 * i;

@@ -37,7 +37,7 @@ struct VideoSpec {
   std::vector<std::string> cameras{"oblique"};
   int width = 640, height = 480;  // pixels, even
   bool overlay = true;            // the simulated time and the forward models' errors on the frame
-  int crf = 23;          // x264's constant rate factor: 0 lossless .. 51 worst, 23 its default
+  int crf = 23;  // x264's constant rate factor: 0 lossless .. 51 worst, 23 its default
   // Antialiasing samples per pixel; unset: the render quality's (0 but at `high`).
   std::optional<int> multisamples;
 };

@@ -17,9 +17,9 @@ namespace spmtwin::io {
 std::string RequireVideoEncoder();
 
 struct VideoFormat {
-  int width = 640, height = 480;  // pixels, both even (H.264 in yuv420p halves the chroma)
-  double fps = 30.0;              // frames per second of the file
-  int crf = 23;                   // x264's constant rate factor: 0 lossless .. 51 worst
+  int width = 640, height = 480;     // pixels, both even (H.264 in yuv420p halves the chroma)
+  double fps = 30.0;                 // frames per second of the file
+  int crf = 23;                      // x264's constant rate factor: 0 lossless .. 51 worst
   std::string preset = "ultrafast";  // x264's speed: ultrafast .. veryslow (ffmpeg -preset)
 };
 

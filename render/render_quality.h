@@ -13,15 +13,15 @@ enum class RenderQuality { kDraft, kNormal, kHigh };
 
 // What one quality level sets. Every field has a measured cost in docs/rendering.md.
 struct RenderSettings {
-  int multisamples = 0;       // antialiasing samples per pixel (0: none)
-  bool skybox = true;         // the model's skybox texture behind the scene (else a flat colour)
-  bool shadows = false;       // every light casts a shadow (a depth pass per light)
-  bool reflections = false;   // reflective materials reflect (none in spmtwin's models)
-  int shadow_size = 0;        // the shadow map's side, px (0: no shadow map made)
+  int multisamples = 0;      // antialiasing samples per pixel (0: none)
+  bool skybox = true;        // the model's skybox texture behind the scene (else a flat colour)
+  bool shadows = false;      // every light casts a shadow (a depth pass per light)
+  bool reflections = false;  // reflective materials reflect (none in spmtwin's models)
+  int shadow_size = 0;       // the shadow map's side, px (0: no shadow map made)
   // Facets of MuJoCo's built-in shapes (spheres, capsules, cylinders): slices around,
   // stacks along, quads per box face side; 0: the model's <visual><quality> (28, 16, 4).
   int slices = 0, stacks = 0, quads = 0;
-  int png_compression = 1;    // zlib's level, 1 fast .. 9 small
+  int png_compression = 1;       // zlib's level, 1 fast .. 9 small
   bool png_all_filters = false;  // libpng's adaptive row filters (smaller, slower) or `up` only
   const char* x264_preset = "ultrafast";  // ffmpeg's -preset for libx264
 };

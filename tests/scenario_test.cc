@@ -148,8 +148,8 @@ TEST_F(ScenarioRun, TheRenderQualityIsReadAndNormalByDefault) {
   const fs::path dir = testing::FreshTestDir();
   EXPECT_EQ(LoadScenario(Write(dir, "plain.yaml", ShortScenario())).render_quality,
             render::RenderQuality::kNormal);
-  for (const auto quality :
-       {render::RenderQuality::kDraft, render::RenderQuality::kNormal, render::RenderQuality::kHigh}) {
+  for (const auto quality : {render::RenderQuality::kDraft, render::RenderQuality::kNormal,
+                             render::RenderQuality::kHigh}) {
     const std::string text =
         ShortScenario(fmt::format("render: {{quality: {}}}\n", render::ToString(quality)));
     EXPECT_EQ(LoadScenario(Write(dir, "q.yaml", text)).render_quality, quality);

@@ -42,8 +42,7 @@ void Snapshotter::TakeDue(const mjModel* model, const mjData* data, double time_
                      if (!renderer_) {
                        const auto start = Clock::now();
                        module_ = &LoadRenderModule();
-                       renderer_ = module_->make_renderer(m, spec_.width, spec_.height,
-                                                          settings_);
+                       renderer_ = module_->make_renderer(m, spec_.width, spec_.height, settings_);
                        setup_ms_ = 1e3 * Seconds(Clock::now() - start);
                      }
                      for (const std::string& camera : spec_.cameras) {

@@ -25,8 +25,8 @@ class VideoRecorder {
  public:
   // The video of `spec` into `dir` at `quality` (the spec's multisamples win), drawn by
   // `worker`; nothing at all when `enabled` is false.
-  VideoRecorder(const io::VideoSpec& spec, render::RenderQuality quality,
-                std::filesystem::path dir, bool enabled, RenderWorker& worker);
+  VideoRecorder(const io::VideoSpec& spec, render::RenderQuality quality, std::filesystem::path dir,
+                bool enabled, RenderWorker& worker);
   ~VideoRecorder();  // an unfinished video is removed
 
   // At every control tick, after its log row: the frame when one is due.
