@@ -22,6 +22,7 @@ add_library(spmtwin_io
   utf8.cc
   thresholds_file.cc
   as_built_file.cc
+  device_file.cc
   sweep_file.cc
   sweep_csv.cc
   build_info.cc

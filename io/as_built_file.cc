@@ -85,10 +85,8 @@ void LoadLeg(YamlMap& map, kin::Leg leg, kin::AsBuiltErrors& errors) {
 
 }  // namespace
 
-kin::AsBuiltDevice LoadAsBuiltDevice(const std::string& path, const kin::MasterGeometry& nominal) {
-  YamlMap file(LoadYamlFile(path), path, "");
+kin::AsBuiltErrors LoadAsBuiltLegs(YamlMap& legs) {
   kin::AsBuiltErrors errors;
-  YamlMap legs = file.Map("legs");
   for (kin::Leg leg : {kin::Leg::kA, kin::Leg::kB, kin::Leg::kC}) {
     const std::string name = kin::LegName(leg);
     if (!legs.Has(name)) {
@@ -99,7 +97,11 @@ kin::AsBuiltDevice LoadAsBuiltDevice(const std::string& path, const kin::MasterG
     LoadLeg(one, leg, errors);
   }
   legs.Finish();
-  file.Finish({"description"});
+  return errors;
+}
+
+kin::AsBuiltDevice AssembleAsBuilt(const kin::MasterGeometry& nominal,
+                                   const kin::AsBuiltErrors& errors, YamlMap& legs) {
   try {
     return kin::AsBuiltDevice(nominal, errors);
   } catch (const kin::GeometryError& error) {
@@ -119,8 +121,46 @@ kin::AsBuiltDevice LoadAsBuiltDevice(const std::string& path, const kin::MasterG
         one.Fail("", problem.what);
       }
     }
-    throw InputError(Located(path, 0, 0, problem.Message()));
+    throw InputError(Located(legs.path(), 0, 0, problem.Message()));
   }
+}
+
+kin::AsBuiltDevice LoadAsBuiltDevice(const std::string& path, const kin::MasterGeometry& nominal) {
+  YamlMap file(LoadYamlFile(path), path, "");
+  YamlMap legs = file.Map("legs");
+  const kin::AsBuiltErrors errors = LoadAsBuiltLegs(legs);
+  file.Finish({"description"});
+  return AssembleAsBuilt(nominal, errors, legs);
+}
+
+std::string AsBuiltLegsYaml(const kin::AsBuiltErrors& errors, int indent) {
+  const std::string pad(static_cast<std::size_t>(indent), ' ');
+  std::string text;
+  for (kin::Leg leg : {kin::Leg::kA, kin::Leg::kB, kin::Leg::kC}) {
+    const kin::LegErrors& e = errors[leg];
+    text += fmt::format("{}{}:\n", pad, kin::LegName(leg));
+    for (const kin::LegErrorAngle& angle : kin::kLegErrorAngles) {
+      const std::string name = angle.name;
+      if (leg == kin::Leg::kA && name != "gamma" && name != "zeta") continue;
+      text += fmt::format("{}  {}_rad: {:.17g}\n", pad, name, e.*angle.field);
+    }
+    text += fmt::format("{}  axis_offsets_m:\n", pad);
+    const std::vector<std::string> joints = JointsOf(leg);
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      const Eigen::Vector3d& v = e.axis_offset_m[j];
+      text += fmt::format("{}    {}: [{:.17g}, {:.17g}, {:.17g}]\n", pad, joints[j], v.x(), v.y(),
+                          v.z());
+    }
+    if (leg == kin::Leg::kA) {
+      const kin::UruChainDimensions& d = errors.leg_A_chain_error_m;
+      text += fmt::format(
+          "{0}  chain_errors:\n{0}    u_joint_depth_m: {1:.17g}\n"
+          "{0}    platform_joint_radius_m: {2:.17g}\n{0}    link2_length_m: {3:.17g}\n"
+          "{0}    link3_length_m: {4:.17g}\n",
+          pad, d.u_joint_depth_m, d.platform_joint_radius_m, d.link2_length_m, d.link3_length_m);
+    }
+  }
+  return text;
 }
 
 }  // namespace spmtwin::io

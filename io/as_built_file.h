@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "io/yaml_fields.h"
 #include "src/master/as_built.h"
 
 namespace spmtwin::io {
@@ -18,5 +19,15 @@ inline constexpr double kMaxLegALengthErrorM = 0.005;
 // key, a missing or non-numeric value, an error beyond the limits above, or a device that
 // cannot be assembled at home.
 kin::AsBuiltDevice LoadAsBuiltDevice(const std::string& path, const kin::MasterGeometry& nominal);
+
+// The parts of it a device file shares (io/device_file.h). The `legs` section's errors, every
+// key checked as above:
+kin::AsBuiltErrors LoadAsBuiltLegs(YamlMap& legs);
+// the device of `errors` on `nominal`, a leg that cannot be built failing at its key in `legs`;
+kin::AsBuiltDevice AssembleAsBuilt(const kin::MasterGeometry& nominal,
+                                   const kin::AsBuiltErrors& errors, YamlMap& legs);
+// and `errors` as a `legs` section's lines (its keys, not `legs:` itself), indented by
+// `indent` spaces, every value in rad or m with 17 significant digits: read back, the same.
+std::string AsBuiltLegsYaml(const kin::AsBuiltErrors& errors, int indent);
 
 }  // namespace spmtwin::io

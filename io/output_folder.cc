@@ -61,7 +61,7 @@ bool IsRunOutput(const std::string& name) {
   // Exactly the names a run writes (snapshotter.cc, video_recorder.cc, output_file.cc): a
   // user's `log.csv.backup` or `video_holiday.mp4s/` is not one.
   static const std::regex kOutput(
-      R"((log\.csv|summary\.json|video_frames\.csv|snapshot_[A-Za-z0-9_]+_t[0-9]{3,}\.[0-9]{3}s\.png|)"
+      R"((log\.csv|summary\.json|device\.yaml|video_frames\.csv|snapshot_[A-Za-z0-9_]+_t[0-9]{3,}\.[0-9]{3}s\.png|)"
       R"(video_[A-Za-z0-9_]+\.mp4)(\.partial|\.part|\.ffmpeg\.log)?)");
   return std::regex_match(name, kOutput);
 }

@@ -34,6 +34,13 @@ DeviceSpec LoadDevice(YamlMap& map, const std::string& scenario_path,
       map.Number("pin_stiffness_Nm_per_rad", kin::Range::Closed(0.0, 1e6), 0.0, "N m/rad");
   if (spec.pin_stiffness_Nm_per_rad > 0.0 && !spec.pinned)
     map.Fail("pin_stiffness_Nm_per_rad", "the pin seals Z5A in the master_pinned model only");
+  if (map.Has("file")) {
+    for (const char* other : {"as_built", "tolerances", "seed"}) {
+      if (map.Has(other))
+        map.Fail(other, "the device file gives the whole device: its errors and its seed");
+    }
+    spec.device_file_path = RequireExistingFile(map, "file", scenario_path);
+  }
   if (map.Has("as_built")) {
     spec.as_built_path = RequireExistingFile(map, "as_built", scenario_path);
     spec.errors = LoadAsBuiltDevice(spec.as_built_path, nominal).errors();

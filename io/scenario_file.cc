@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "io/device_file.h"
 #include "io/geometry_file.h"
 #include "io/input_error.h"
 #include "io/scenario_sections.h"
@@ -128,6 +129,8 @@ std::vector<std::pair<std::string, std::string>> InputFilesOf(const Scenario& sc
   if (!scenario.geometry_path.empty()) files.emplace_back("geometry", scenario.geometry_path);
   if (!scenario.device.as_built_path.empty())
     files.emplace_back("as_built", scenario.device.as_built_path);
+  if (!scenario.device.device_file_path.empty())
+    files.emplace_back("device_file", scenario.device.device_file_path);
   if (!scenario.hand_file.empty()) files.emplace_back("hand", scenario.hand_file);
   for (const ControllerSpec& c : scenario.controllers)
     if (c.is_plugin) files.emplace_back("plugin", c.path);
@@ -182,6 +185,7 @@ Scenario LoadScenarioYaml(const YAML::Node& document, const std::string& path) {
   LoadSensorSections(file, s);
   // A device seed the file gives draws the whole device, its sensors' part included.
   if (s.device.seed_given) s.sensors.device_seed = s.device.seed;
+  if (!s.device.device_file_path.empty()) UseDeviceFile(s, s.device.device_file_path);
   s.output_dir = file.String("output", "out/" + s.name);
   file.Finish();
   return s;

@@ -75,8 +75,11 @@ struct DeviceSpec {
   bool pinned = false;                    // master_pinned: Z5A sealed (paper section 5)
   double pin_stiffness_Nm_per_rad = 0.0;  // pinned: the elastic pin; 0: a rigid seal
   std::string as_built_path;              // "" : no file
-  kin::AsBuiltErrors errors;              // the as-built file's
-  kin::AsBuiltTolerances tolerances;      // any > 0: a device drawn per seed instead
+  // `file`: a device file (io/device_file.h) that a run wrote, reloaded: its errors, its
+  // sensors' draws, its fixture and its seed, held whatever a campaign's seed ("" : none).
+  std::string device_file_path;
+  kin::AsBuiltErrors errors;          // the as-built file's
+  kin::AsBuiltTolerances tolerances;  // any > 0: a device drawn per seed instead
   // The device's seed: its as-built draw; when the file gives it (seed_given), the sensors'
   // device draws and bench procedures too (sensors.device_seed), apart from the trial's.
   std::uint32_t seed = 1;

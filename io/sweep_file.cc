@@ -123,13 +123,14 @@ void LoadRandom(YamlMap& random, SweepSpec& sweep) {
   }
 }
 
-// `seeds: N`, or `seeds: {first, count}`.
+// `seeds: N`, or `seeds: {first, count, hold_device}`.
 void LoadSeeds(YamlMap& file, SweepSpec& sweep) {
   constexpr kin::Range kSeedCount = kin::Range::Closed(1, 100000);
   if (file.Has("seeds") && file.Raw("seeds").IsMap()) {
     YamlMap seeds = file.Map("seeds");
     sweep.first_seed = seeds.Seed("first", 1);
     sweep.seeds = seeds.Integer("count", kSeedCount);
+    sweep.hold_device = seeds.Boolean("hold_device", false);
     seeds.Finish();
   } else {
     sweep.seeds = file.Integer("seeds", kSeedCount, 1);
@@ -205,6 +206,7 @@ void CheckPointScenarios(YamlMap& file, const std::string& section, const SweepS
 std::string Identity(const SweepSpec& sweep) {
   std::string identity = ReadWhole(sweep.scenario_path);
   identity += fmt::format("\nseeds {} {}\n", sweep.first_seed, sweep.seeds);
+  if (sweep.hold_device) identity += "hold_device\n";  // absent before: old ids unchanged
   for (const auto& [key, value] : sweep.fixed) identity += "set " + key + " " + Text(value) + "\n";
   for (const std::string& key : sweep.keys) identity += key + "\n";
   for (const SweepPoint& point : sweep.points) {

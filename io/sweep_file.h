@@ -37,6 +37,9 @@ struct SweepSpec {
   std::vector<std::pair<std::string, YAML::Node>> fixed;
   std::uint32_t first_seed = 1;
   int seeds = 1;  // per point
+  // `seeds: {..., hold_device: true}`: each seed draws the trial only (the hand, the
+  // readings' noise), the scenario's device held (sim::SeedDraws::kTrial); false: both.
+  bool hold_device = false;
   // A digest of everything that decides the runs (the scenario file's bytes, the keys, the
   // points, the seeds): shards of two different sweeps do not merge.
   std::string id;

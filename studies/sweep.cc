@@ -107,7 +107,7 @@ class SweepShard {
     }
     for (std::size_t p : points) {
       try {
-        sim::CheckTwinBuilds(sim::WithSeed(scenarios_[p], sweep_.first_seed), &models_,
+        sim::CheckTwinBuilds(sim::WithSeed(scenarios_[p], sweep_.first_seed, Draws()), &models_,
                              sim::Plugins::kCheckFilesOnly);  // no plugin's code runs here
       } catch (const io::InputError& error) {
         throw io::InputError(
@@ -170,6 +170,9 @@ class SweepShard {
   }
 
  private:
+  sim::SeedDraws Draws() const {
+    return sweep_.hold_device ? sim::SeedDraws::kTrial : sim::SeedDraws::kBoth;
+  }
   void Work() {
     for (std::size_t k = next_++; k < todo_.size() && !io::StopRequested() && !write_failed_;
          k = next_++) {
@@ -177,7 +180,7 @@ class SweepShard {
       sim::RunSummary summary;
       const double cpu_start = io::ThreadCpuSeconds();
       try {
-        const io::Scenario seeded = sim::WithSeed(scenarios_[run.point], run.seed);
+        const io::Scenario seeded = sim::WithSeed(scenarios_[run.point], run.seed, Draws());
         const sim::RunOptions options{.write_log = false,
                                       .snapshots = false,
                                       .overwrite = true,

@@ -103,6 +103,7 @@ spmtwin_add_test(master_statics_test master_statics_test.cc LIBS spmtwin::sim)
 spmtwin_add_test(haptics_test haptics_test.cc LIBS spmtwin::runner)
 spmtwin_add_test(teleop_controller_test teleop_controller_test.cc LIBS spmtwin::runner)
 spmtwin_add_test(as_built_test as_built_test.cc LIBS spmtwin::sim spmtwin::io)
+spmtwin_add_test(device_file_test device_file_test.cc LIBS spmtwin::runner)
 spmtwin_add_test(paper_experiments_test paper_experiments_test.cc LIBS spmtwin::studies)
 spmtwin_add_test(sweep_test sweep_test.cc LIBS spmtwin::studies nlohmann_json::nlohmann_json)
 

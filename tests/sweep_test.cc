@@ -257,5 +257,37 @@ TEST_F(Sweep, MergeRefusesWhatIsNotOneWholeSweep) {
   EXPECT_THROW(io::ReadSweepRows({file, file}), io::InputError);
 }
 
+// `seeds: {hold_device: true}`: every seed runs the scenario's one device (its device.yaml the
+// same), the trial drawn again; without it each seed is another device.
+TEST_F(Sweep, HoldDeviceRunsOneDeviceOverTheSeeds) {
+  const fs::path dir = testing::FreshTestDir();
+  std::ofstream(dir / "scenario.yaml")
+      << "duration_s: 0.2\ndevice: {tolerances: {link_angle_std_deg: 0.05}}\n"
+         "hand: {kind: random, seed: 1, segment_s: 0.2}\nsensors: {preset: realistic, seed: 1}\n";
+  const auto device_files = [&](const std::string& name, const std::string& seeds) {
+    const std::string path = (dir / (name + ".yaml")).string();
+    std::ofstream(path) << "scenario: scenario.yaml\nseeds: " << seeds
+                        << "\ngrid:\n  sensors.passive.noise_deg: [0.01]\n";
+    const io::SweepSpec sweep = io::LoadSweepFile(path, false);
+    SweepPlan plan;
+    plan.keep_runs = true;
+    RunSweep(sweep, plan, (dir / name).string(), nullptr);
+    return std::make_pair(testing::ReadFile(dir / name / "run_p0000_s3" / "device.yaml"),
+                          testing::ReadFile(dir / name / "run_p0000_s4" / "device.yaml"));
+  };
+  const auto [held_3, held_4] = device_files("held", "{first: 3, count: 2, hold_device: true}");
+  ASSERT_FALSE(held_3.empty());
+  const auto strip = [](const std::string& text) {  // the comment and written_by name the seed
+    return text.substr(text.find("device_seed:"));
+  };
+  EXPECT_EQ(strip(held_3), strip(held_4));
+  const auto [both_3, both_4] = device_files("both", "{first: 3, count: 2}");
+  ASSERT_FALSE(both_3.empty());
+  EXPECT_NE(strip(both_3), strip(both_4));
+  // Two sweeps that differ only in it are two sweeps.
+  EXPECT_NE(io::LoadSweepFile((dir / "held.yaml").string(), false).id,
+            io::LoadSweepFile((dir / "both.yaml").string(), false).id);
+}
+
 }  // namespace
 }  // namespace spmtwin::studies

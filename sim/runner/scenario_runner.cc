@@ -15,6 +15,7 @@
 
 #include "io/build_info.h"
 #include "io/cpu_time.h"
+#include "io/device_file.h"
 #include "io/input_error.h"
 #include "io/output_file.h"
 #include "io/output_folder.h"
@@ -115,11 +116,22 @@ void Simulate(const io::Scenario& scenario, Twin& twin, LogTable& log, RunOutput
   summary.sim_seconds_per_wall_second = wall_s > 0 ? twin.data()->time / wall_s : 0.0;
 }
 
+// device.yaml: the device this run simulates, whole, to reload (`device: {file: ...}`); written
+// first, as it is what the run is about whatever becomes of it.
+void WriteDeviceFile(const io::Scenario& scenario, const fs::path& dir) {
+  const std::string written_by =
+      fmt::format("spmtwin run {} (seed {}, device seed {})", scenario.source,
+                  scenario.sensors.seed, scenario.sensors.DeviceSeed());
+  io::WriteWholeFile((dir / "device.yaml").string(),
+                     io::DeviceFileText(io::DeviceRecordOf(scenario), written_by));
+}
+
 // The run proper: the log opened, the twin stepped to the end (or to where it stopped), the
 // images drawn up to there.
 void Record(const io::Scenario& scenario, Twin& twin, const fs::path& dir,
             const RunOptions& options, std::FILE* progress, RunOutputs& outputs,
             RunSummary& summary) {
+  if (options.write_files && scenario.device.enabled) WriteDeviceFile(scenario, dir);
   if (options.write_log && options.write_files) {
     outputs.log_file =
         std::make_unique<io::OutputFile>((dir / "log.csv").string(), io::OutputFile::Mode::kStream);

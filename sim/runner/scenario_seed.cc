@@ -17,7 +17,8 @@ io::Scenario WithSeed(const io::Scenario& scenario, std::uint32_t seed, SeedDraw
       throw io::InputError(fmt::format("{}: hand with seed {}: {}", s.source, seed, *problem));
     }
   }
-  if (draws == SeedDraws::kTrial) {
+  // A device file's device is that device whatever the seed: held as with kTrial.
+  if (draws == SeedDraws::kTrial || !s.device.device_file_path.empty()) {
     s.sensors.device_seed = scenario.sensors.DeviceSeed();  // the device as the file has it
     s.sensors.seed = seed;
     return s;

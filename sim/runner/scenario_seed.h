@@ -17,7 +17,8 @@ enum class SeedDraws { kBoth, kTrial };
 // The scenario with its random draws (random hand, sensor noise, and with kBoth the sensors'
 // errors, the random fixture error, a device drawn from tolerances) made from `seed` instead;
 // throws io::InputError, naming the scenario file and the seed, if the new hand leaves the
-// master's reach.
+// master's reach. A scenario whose device is a device file (`device: {file: ...}`) holds it
+// with either kind: only its trial is drawn again.
 io::Scenario WithSeed(const io::Scenario& scenario, std::uint32_t seed,
                       SeedDraws draws = SeedDraws::kBoth);
 

@@ -31,23 +31,28 @@ MasterSensorSpec RealisticMasterSensors(std::uint32_t seed) {
   return spec;
 }
 
-MasterSensorModel::MasterSensorModel(const MasterSensorSpec& spec)
-    : spec_(spec), rng_(spec.DeviceSeed()) {
+SensorDeviceDraws DrawSensorDevice(const MasterSensorSpec& spec) {
+  if (spec.device_draws) return *spec.device_draws;
+  SensorDeviceDraws draws;
   std::mt19937_64 device(0x2545f4914f6cdd1dULL ^ spec.DeviceSeed());
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   std::normal_distribution<double> normal(0.0, 1.0);
   for (std::size_t i = 0; i < kMasterJointCount; ++i) {
-    const JointSensorSpec& s = spec_.joints[i];
+    const JointSensorSpec& s = spec.joints[i];
     // Three draws per joint whatever the spec, so that one joint's draws do not depend on
     // what the others have.
     const double phase = 2.0 * kPi * uniform(device);
     const double offset = normal(device);
     const double play = uniform(device) - 0.5;
-    harmonic_phase_[i] = phase;
-    residual_offset_[i] = s.residual_offset_rad + s.residual_offset_std_rad * offset;
-    play_at_fixture_[i] = s.backlash_rad * play;
+    draws.harmonic_phase_rad[i] = phase;
+    draws.residual_offset_rad[i] = s.residual_offset_rad + s.residual_offset_std_rad * offset;
+    draws.play_at_fixture_rad[i] = s.backlash_rad * play;
   }
+  return draws;
 }
+
+MasterSensorModel::MasterSensorModel(const MasterSensorSpec& spec)
+    : spec_(spec), rng_(spec.DeviceSeed()), draws_(DrawSensorDevice(spec)) {}
 
 void MasterSensorModel::StartTrial() {
   if (spec_.DeviceSeed() == spec_.seed) return;
@@ -61,7 +66,7 @@ double MasterSensorModel::Shaft(std::size_t i, double theta) {
   // A non-finite angle reads as itself (the solvers then fail) and leaves the play as it
   // was; a play that lost its place (calibrated on a non-finite angle) starts again here.
   if (!std::isfinite(theta)) return theta;
-  if (!std::isfinite(shaft_[i])) shaft_[i] = theta + play_at_fixture_[i];
+  if (!std::isfinite(shaft_[i])) shaft_[i] = theta + draws_.play_at_fixture_rad[i];
   shaft_[i] = std::clamp(shaft_[i], theta - half, theta + half);
   return shaft_[i];
 }
@@ -70,7 +75,7 @@ double MasterSensorModel::RawReading(std::size_t i, double shaft) {
   const JointSensorSpec& s = spec_.joints[i];
   double value = shaft + s.bias_rad;
   if (s.harmonic_amplitude_rad > 0.0)
-    value += s.harmonic_amplitude_rad * std::sin(shaft + harmonic_phase_[i]);
+    value += s.harmonic_amplitude_rad * std::sin(shaft + draws_.harmonic_phase_rad[i]);
   if (s.noise_std_rad > 0.0) value += s.noise_std_rad * normal_(rng_);
   if (s.counts_per_rev > 0.0) {
     const double count = 2.0 * kPi / s.counts_per_rev;
@@ -85,7 +90,7 @@ void MasterSensorModel::Calibrate(const MasterJointAngles& at_fixture,
   reference_ = ToArray(nominal_reference);
   samples = std::max(samples, 1);
   for (std::size_t i = 0; i < kMasterJointCount; ++i) {
-    shaft_[i] = truth[i] + play_at_fixture_[i];  // the drive rests somewhere in its play
+    shaft_[i] = truth[i] + draws_.play_at_fixture_rad[i];  // the drive rests somewhere in its play
     double sum = 0.0;
     for (int k = 0; k < samples; ++k) sum += RawReading(i, shaft_[i]);
     zero_[i] = sum / samples;
@@ -98,7 +103,8 @@ void MasterSensorModel::Calibrate(const MasterJointAngles& at_fixture,
 MasterJointAngles MasterSensorModel::Read(const MasterJointAngles& truth_angles) {
   const MasterJointArray truth = ToArray(truth_angles);
   if (!shaft_set_) {
-    for (std::size_t i = 0; i < kMasterJointCount; ++i) shaft_[i] = truth[i] + play_at_fixture_[i];
+    for (std::size_t i = 0; i < kMasterJointCount; ++i)
+      shaft_[i] = truth[i] + draws_.play_at_fixture_rad[i];
     shaft_set_ = true;
   }
   MasterJointArray reading, raw_now;
@@ -107,7 +113,7 @@ MasterJointAngles MasterSensorModel::Read(const MasterJointAngles& truth_angles)
     raw_now[i] = raw;
     // Uncalibrated: the raw reading is taken as the model angle (zero = 0, reference = 0),
     // and nothing is left over from a calibration.
-    reading[i] = calibrated_ ? raw - zero_[i] + reference_[i] + residual_offset_[i] : raw;
+    reading[i] = calibrated_ ? raw - zero_[i] + reference_[i] + draws_.residual_offset_rad[i] : raw;
   }
   // The delay: readings queue up; each sensor reads its own age.
   history_.push_front(reading);

@@ -46,6 +46,15 @@ struct JointSensorSpec {
   double residual_offset_std_rad = 0.0;
 };
 
+// What one device's sensors have once built, per joint in the order of MasterJoint: each
+// encoder's harmonic phase, the zero offset calibration leaves on it (residual_offset_rad plus
+// its draw), where its shaft sits in its play at the fixture (shaft - link, in [-b/2, b/2]).
+struct SensorDeviceDraws {
+  MasterJointArray harmonic_phase_rad{};
+  MasterJointArray residual_offset_rad{};
+  MasterJointArray play_at_fixture_rad{};
+};
+
 // The sensors of the master's joints, in the order of MasterJoint.
 struct MasterSensorSpec {
   std::array<JointSensorSpec, kMasterJointCount> joints{};
@@ -57,9 +66,16 @@ struct MasterSensorSpec {
   // all, one stream as before.
   std::optional<std::uint32_t> device_seed;
   std::uint32_t DeviceSeed() const { return device_seed.value_or(seed); }
+  // A device's draws given (a device file reloaded, io/device_file.h): used instead of the
+  // draws of the device's seed, which then draws only its bench procedures' noise.
+  std::optional<SensorDeviceDraws> device_draws;
   JointSensorSpec& operator[](MasterJoint joint) { return joints[Index(joint)]; }
   const JointSensorSpec& operator[](MasterJoint joint) const { return joints[Index(joint)]; }
 };
+
+// The device's draws: `spec.device_draws` when given, else drawn from its DeviceSeed(), the
+// same for the same seed whatever the joints' specs (three draws per joint).
+SensorDeviceDraws DrawSensorDevice(const MasterSensorSpec& spec);
 
 // The std (rad) of one reading's random error: Gaussian noise and the quantisation's
 // uniform error, sqrt(noise^2 + step^2 / 12). Not the systematic errors (bias left by the
@@ -97,6 +113,7 @@ class MasterSensorModel {
   const MasterJointArray& last_raw() const { return last_raw_; }
 
   const MasterSensorSpec& spec() const { return spec_; }
+  const SensorDeviceDraws& device_draws() const { return draws_; }
   bool calibrated() const { return calibrated_; }
 
   // After the bench procedures: the readings' noise from here on is the trial's (`seed`)
@@ -112,10 +129,7 @@ class MasterSensorModel {
   MasterSensorSpec spec_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
-  // Per device, drawn once from the seed (their own generator).
-  MasterJointArray harmonic_phase_{};
-  MasterJointArray residual_offset_{};
-  MasterJointArray play_at_fixture_{};  // shaft - theta at the fixture, in [-b/2, b/2]
+  SensorDeviceDraws draws_;  // per device: DrawSensorDevice
   MasterJointArray shaft_{};
   bool shaft_set_ = false;
   MasterJointArray zero_{};       // raw reading at the fixture
