@@ -141,17 +141,22 @@ def write_scenarios(values):
         os.replace(path + ".tmp", path)
 
 
-def figures(scenario_path, work):
-    """The six figures (deg) of a 20-seed Monte Carlo of `scenario_path`."""
+def merged_methods(spmtwin, scenario_path, work, campaign):
+    """`spmtwin montecarlo scenario_path *campaign` merged: the merge's `methods`."""
     out = os.path.join(work, "mc")
-    subprocess.run([SPMTWIN, "montecarlo", scenario_path, "--seeds", str(SEEDS), "--jobs", str(os.cpu_count()),
+    subprocess.run([spmtwin, "montecarlo", scenario_path, *campaign, "--jobs", str(os.cpu_count()),
                     "--out", out, "--overwrite"], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     shards = [os.path.join(out, f) for f in sorted(os.listdir(out)) if f.startswith("montecarlo_") and f.endswith(".csv")]
     merged = os.path.join(work, "merged.json")
-    subprocess.run([SPMTWIN, "merge", *shards, "--out", merged], check=True,
+    subprocess.run([spmtwin, "merge", *shards, "--out", merged], check=True,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     with open(merged) as f:
-        methods = json.load(f)["methods"]
+        return json.load(f)["methods"]
+
+
+def figures(scenario_path, work):
+    """The six figures (deg) of a 20-seed Monte Carlo of `scenario_path`."""
+    methods = merged_methods(SPMTWIN, scenario_path, work, ["--seeds", str(SEEDS)])
     deg = 180.0 / np.pi
     return {m: (methods[m]["phi_mean_abs_rad"]["mean"] * deg, methods[m]["phi_std_rad"]["mean"] * deg) for m in PAPER}
 

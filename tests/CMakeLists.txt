@@ -119,6 +119,11 @@ add_test(NAME accuracy_regression
 add_test(NAME paper_table2_reproduction
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper_device_check.py $<TARGET_FILE:spmtwin>)
 set_tests_properties(paper_table2_reproduction PROPERTIES TIMEOUT 600)
+# scripts/fit_one_paper_device.py's whole chain, run small (issue 23, item 3): exit 0/1 as its
+# held-out verdict says, in- and out-of-sample losses, no held-out trial in the fit (~15 s).
+add_test(NAME one_device_fit
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/one_device_fit_check.py $<TARGET_FILE:spmtwin>)
+set_tests_properties(one_device_fit PROPERTIES TIMEOUT 300)
 
 # Sweeps beyond one machine (issue 14): the Slurm scripts on a one-node cluster brought up
 # for the test, and the README's GNU parallel commands; each merged result must equal the
