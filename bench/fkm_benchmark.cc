@@ -135,6 +135,36 @@ void BM_SolverTracking(benchmark::State& state) {
 }
 BENCHMARK(BM_SolverTracking)->Arg(0)->Arg(3);
 
+// The fused model tracking along the path, its covariance the readings' noise alone (0) or
+// also what a one-pose calibration leaves (1: the paper device's residual offsets, harmonics,
+// play and fixture, src/calibration/calibration_prior.h): the prior's cost.
+void BM_FusedTrackingCalibrationPrior(benchmark::State& state) {
+  const auto& inputs = PathInputs();
+  const MasterGeometry geometry = MasterGeometry::Default();
+  FusedFkmOptions options;
+  if (state.range(0) == 1) {
+    FusedCalibrationPrior& prior = options.calibration_prior;
+    const double deg = M_PI / 180.0;
+    for (std::size_t j = 0; j < kMasterJointCount; ++j) {
+      const double harmonic = (j == Index(MasterJoint::k2B) ? 1.31 : 0.191) * deg;
+      prior.offset_harmonic_rad2[j].diagonal() << std::pow(0.032 * deg, 2), harmonic * harmonic / 2,
+          harmonic * harmonic / 2;
+      prior.zeroed[j] = true;
+    }
+    prior.play_var_rad2[Index(MasterJoint::k2B)] = std::pow(0.159 * deg, 2) / 3.0;
+    prior.rotation_rad2 = std::pow(0.072 * deg, 2) * Eigen::Matrix3d::Identity();
+  }
+  FusedFkmResult previous = FusedFkm(geometry, inputs[0], nullptr, {}, options);
+  std::size_t i = 1;
+  for (auto _ : state) {
+    previous = FusedFkm(geometry, inputs[i], &previous, {}, options);
+    benchmark::DoNotOptimize(previous.covariance_rad2);
+    if (++i == inputs.size()) i = 1;
+  }
+  state.SetLabel(state.range(0) == 1 ? "with the calibration prior" : "noise only");
+}
+BENCHMARK(BM_FusedTrackingCalibrationPrior)->Arg(0)->Arg(1);
+
 // The one entry point (FkmSolver: input checks, status, the method), as a program or the
 // Python bindings call it, and the rotation turned into a quaternion as the bindings return
 // it: what python/bench_fkm.py compares spmtwin.fkm with.

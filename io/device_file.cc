@@ -243,6 +243,7 @@ void UseDeviceFile(Scenario& s, const std::string& path) {
   if (d.has_sensors) s.sensors.device_draws = d.sensor_draws;
   if (d.fixture_error_rad) {
     s.calibration.fixture_error_rad = *d.fixture_error_rad;
+    s.calibration.fixture_prior_std_rad = s.calibration.fixture_error_std_rad;
     s.calibration.fixture_error_std_rad = 0.0;
   }
 }

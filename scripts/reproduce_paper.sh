@@ -3,7 +3,8 @@
 # tables beside the paper's and the figures (Table 1: timing; Table 2 and Figures 10-11:
 # the pinned self-rotation experiment on the nominal device and on the paper_device preset,
 # Monte Carlo over seeds at three cuts in theta, the sensitivity and one-source tables;
-# Figure 7: dexterity maps; the sweeps; haptics; the accuracy regression). Takes ~10 minutes on 2 cores.
+# Figure 7: dexterity maps; the sweeps; haptics; the accuracy regression; Table 2 predicted over a
+# population of devices and on one device out of sample). Takes ~30 minutes on 2 cores.
 # Usage: scripts/reproduce_paper.sh [SEEDS]   (Monte Carlo seeds, default 20)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,6 +34,15 @@ $python scripts/plot_pinned.py "$report/paper_device_run/log.csv" "$report/figur
 
 echo "reproduce: Monte Carlo studies over $seeds seeds (Table 2 at three cuts, sensitivity, one source at a time)" >&2
 $python scripts/paper_device_studies.py "$report" --seeds "$seeds"
+
+echo "reproduce: Table 2 predicted (400 devices as the parts allow, each error source removed in turn)" >&2
+$python scripts/paper_population.py --out "$report/population" 2> "$report/population.log"
+echo "reproduce: Table 2 on one device, fitted on some trials and judged on others (~8 minutes)" >&2
+# Exit 1 is its verdict (the held-out figures miss the paper's bands), written in the report; any
+# other failure stops the reproduction.
+verdict=0
+SPMTWIN=$spmtwin $python scripts/fit_one_paper_device.py --out "$report/one_device" 2> "$report/one_device.log" || verdict=$?
+[[ $verdict -le 1 ]] || { echo "reproduce: fit_one_paper_device.py failed (exit $verdict): $report/one_device.log" >&2; exit "$verdict"; }
 
 echo "reproduce: sweeps (the theta2B encoder; the tele-operation chain's control rate)" >&2
 $spmtwin sweep sweeps/theta2B_encoder.yaml --jobs "$(nproc)" --out "$report/sweep_theta2B" 2> "$report/sweep_theta2B.log"

@@ -2,7 +2,8 @@
 """Writes report/README.md from the outputs of scripts/reproduce_paper.sh.
 
 Reads (under the report folder): pinned/summary.json, paper_device_run/summary.json,
-paper_device/studies.json (scripts/paper_device_studies.py), benchmark.json, regression.txt,
+paper_device/studies.json (scripts/paper_device_studies.py), population/ (scripts/paper_population.py),
+one_device/fit.json (scripts/fit_one_paper_device.py), benchmark.json, regression.txt,
 dexterity/*.csv and machine.txt. Usage: write_report.py REPORT_DIR
 """
 import csv
@@ -65,6 +66,7 @@ def main(report):
     pinned = load(os.path.join(report, "pinned", "summary.json"))
     device_run = load(os.path.join(report, "paper_device_run", "summary.json"))
     w(table2_text(studies, pinned, device_run))
+    w(prediction_text(report))
 
     # Sweeps
     w(sweeps_text(report))
@@ -98,6 +100,40 @@ def figure(result, method, key):
 
 def within(value, target, tolerance=0.15):
     return abs(value / target - 1.0) <= tolerance
+
+
+def prediction_text(report):
+    """Table 2 predicted (population/, scripts/paper_population.py) and on one device judged on
+    held-out trials (one_device/, scripts/fit_one_paper_device.py)."""
+    lines = ["## Table 2 predicted: a population of devices, and one device out of sample\n"]
+    w = lines.append
+    population = load(os.path.join(report, "population", "population.json"))
+    with open(os.path.join(report, "population", "README.md")) as f:
+        tables = f.read().split("\n", 2)[2]  # without its title and its first line
+    w(f"`sim/scenarios/paper_population.yaml`: every error source a datasheet's or a standard's width, "
+      f"nothing fitted; {population['population']['devices']} devices, each with its own trial "
+      f"(status: {population['status']}). The paper's value's percentile among them, and the probability of "
+      f"the paper's ordering with each source removed in turn:\n")
+    w(tables)
+    w("![Table 2 predicted](population/population.png)\n")
+    fit = load(os.path.join(report, "one_device", "fit.json"))
+    p = fit["result"]["parameters"]
+    w(f"One device (`scripts/fit_one_paper_device.py`: device seed {p['device_seed']}, base harmonic "
+      f"{p['base_harmonic_deg']:.3f} deg, passive harmonic {p['passive_harmonic_deg']:.3f} deg, build quality "
+      f"{p['build_quality']:.3f}), fitted on trials {fit['fit_trials']['first']}.. and judged on trials "
+      f"1-{fit['held_out_trials']['count']} (95 % intervals):\n")
+    w("| figure (deg) | paper | in sample | out of sample |")
+    w("| --- | --- | --- | --- |")
+    for m in PAPER_TABLE2:
+        for i, label in ((0, "mean"), (1, "std")):
+            a, b = fit["result"]["figures_deg"][m], fit["out_of_sample"]["figures_deg"][m]
+            w(f"| {m} {label} | {PAPER_TABLE2[m][i]} | {a[label + '_deg']:.3f} +- {a[label + '_ci95_deg']:.3f} | "
+              f"{b[label + '_deg']:.3f} +- {b[label + '_ci95_deg']:.3f} |")
+    w(f"\nLoss in sample {fit['in_sample_loss']:.3f}, out of sample {fit['out_of_sample']['loss']:.3f}; "
+      f"held-out verdict: " + ("every band met." if not fit["out_of_sample"]["failures"] else
+                              f"{len(fit['out_of_sample']['failures'])} misses: " +
+                              "; ".join(fit["out_of_sample"]["failures"]) + ".") + "\n")
+    return "\n".join(lines) + "\n"
 
 
 def table2_text(studies, pinned, device_run):

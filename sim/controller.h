@@ -30,6 +30,7 @@
 #include "src/core/joint_angles.h"
 #include "src/core/range.h"
 #include "src/core/units.h"
+#include "src/fkm/fused_fkm.h"
 #include "src/master/as_built.h"
 #include "src/master/master_geometry.h"
 
@@ -191,6 +192,9 @@ struct ControllerContext {
   // nominal device of `geometry`, or, after the scenario's calibration.identification
   // identified leg errors, that device with them. Never null.
   const kin::AsBuiltDevice* master_model = nullptr;
+  // What the scenario's calibration leaves on the readings (kin::CalibrationPriorOf), for the
+  // fused model's covariance; nullptr without sensors or calibration.
+  const kin::FusedCalibrationPrior* calibration_prior = nullptr;
 };
 
 // The table entry of a controller: what a plugin exports, and how built-ins register.

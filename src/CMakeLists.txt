@@ -20,6 +20,7 @@ add_library(spmtwin_kin
   calibration/joint_correction.cc
   calibration/identification.cc
   calibration/bench_procedure.cc
+  calibration/calibration_prior.cc
   slave/slave_kinematics.cc
   teleop/teleop_mapping.cc
   teleop/passivity.cc

@@ -35,6 +35,7 @@ spmtwin_add_test(fkm_round_trip_test fkm_round_trip_test.cc)
 spmtwin_add_test(fkm_solver_test fkm_solver_test.cc)
 spmtwin_add_test(fused_fkm_test fused_fkm_test.cc)
 spmtwin_add_test(identification_test identification_test.cc)
+spmtwin_add_test(calibration_prior_test calibration_prior_test.cc)
 spmtwin_add_test(joint_correction_test joint_correction_test.cc)
 spmtwin_add_test(classic_fkm_test classic_fkm_test.cc)
 spmtwin_add_test(improved_fkm_test improved_fkm_test.cc)
@@ -124,6 +125,11 @@ set_tests_properties(paper_table2_reproduction PROPERTIES TIMEOUT 600)
 add_test(NAME one_device_fit
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/one_device_fit_check.py $<TARGET_FILE:spmtwin>)
 set_tests_properties(one_device_fit PROPERTIES TIMEOUT 300)
+# scripts/paper_population.py's chain, run small (issue 23, item 2): the figures, the paper's
+# percentiles, the ordering's probability, a source removed, bad widths refused (~10 s).
+add_test(NAME paper_population
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper_population_check.py $<TARGET_FILE:spmtwin>)
+set_tests_properties(paper_population PROPERTIES TIMEOUT 300)
 
 # Sweeps beyond one machine (issue 14): the Slurm scripts on a one-node cluster brought up
 # for the test, and the README's GNU parallel commands; each merged result must equal the

@@ -176,9 +176,8 @@ TEST_F(ScenarioRun, BadFilesGiveClearErrors) {
            "controllers: [{builtin: fkm_monitor, params: {methods: [serial, serial]}}]\n"),
        "controllers[0].params.methods: 'serial' is listed twice"},
       {ShortScenario("controllers: [{builtin: fkm_monitor, params: {method: serial}}]\n"),
-       "controllers[0].params.method: unknown key (known here: classic_tracking, fused_joints, "
-       "methods, "
-       "phi_min_theta_deg, phi_reference)"},
+       "controllers[0].params.method: unknown key (known here: classic_tracking, "
+       "fused_covariance, fused_joints, methods, phi_min_theta_deg, phi_reference)"},
       {ShortScenario("controllers: [{builtin: kalman}]\n"),
        "controllers[0].builtin: unknown controller 'kalman' (built-in: fkm_monitor, teleop"},
       {ShortScenario("controllers: [{builtin: fkm_monitor, plugin: x.so}]\n"),

@@ -17,6 +17,8 @@ namespace {
 std::unique_ptr<Controller> CreateFkmMonitor(const ControllerContext& context) {
   FkmMonitorOptions options = ParseFkmMonitorParams(*context.params, context.joint_reading_std_rad);
   options.log_solve_time = context.log_wall_clock;
+  if (options.fused_covariance_with_calibration && context.calibration_prior != nullptr)
+    options.fused.calibration_prior = *context.calibration_prior;
   return std::make_unique<FkmMonitor>(*context.master_model, context.model, context.joint_readings,
                                       options);
 }
@@ -48,6 +50,14 @@ FkmMonitorOptions ParseFkmMonitorParams(ControllerParams& params,
       params.Fail("methods", "expected a list, e.g. [classic, improved, serial]");
   }
   options.classic_tracking = params.Boolean("classic_tracking", options.classic_tracking);
+  const std::string covariance = params.String("fused_covariance", "calibration");
+  if (covariance == "noise") {
+    options.fused_covariance_with_calibration = false;
+  } else if (covariance != "calibration") {
+    params.Fail("fused_covariance",
+                "expected calibration (the readings' noise and what calibration leaves) or noise "
+                "(the noise alone)");
+  }
   const std::string reference = params.String("phi_reference", "truth");
   if (reference == "zero") {
     options.phi_reference = PhiReference::kZero;

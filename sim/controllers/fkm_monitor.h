@@ -37,6 +37,9 @@ struct FkmMonitorOptions {
   double phi_min_theta_rad = kPhiMinNutationRad;
   bool log_solve_time = true;  // the `<m>_solve_ns` columns
   kin::FusedFkmOptions fused;  // the fused method's joints and their readings' std
+  // `fused_covariance: calibration` (default): the fused covariance also carries what the
+  // scenario's calibration leaves (ControllerContext::calibration_prior); `noise`: not.
+  bool fused_covariance_with_calibration = true;
 };
 
 // Reads the options from the controller's params; errors name the key. `reading_std_rad`:

@@ -12,6 +12,7 @@
 #include "sim/mjcf/master_mjcf.h"
 #include "sim/mjcf/model_names.h"
 #include "sim/runner/yaml_params.h"
+#include "src/calibration/calibration_prior.h"
 
 namespace spmtwin::sim {
 namespace {
@@ -278,6 +279,8 @@ std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenari
       throw io::InputError(scenario.source + ": calibration: the reference pose is unreachable");
     }
     fixture_error_rad = error.norm();
+    calibration_prior_ = kin::CalibrationPriorOf(scenario.sensors, scenario.calibration,
+                                                 scenario.geometry, nullptr, false);
   }
   kin::MasterSensorModel& sensors = *model;
   auto stage = std::make_unique<MasterSensorStage>(*master_, std::move(model), fixture_error_rad);
@@ -291,6 +294,9 @@ std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenari
     }
     stage->SetIdentification(result, scenario.identification.fixture ? "fixture" : "redundancy",
                              reading_std_rad_);
+    calibration_prior_ =
+        kin::CalibrationPriorOf(scenario.sensors, scenario.calibration, scenario.geometry, &result,
+                                scenario.identification.fixture);
     try {  // the identified leg errors: the device the controllers read the joints through
       master_model_.emplace(scenario.geometry, result.errors);
     } catch (const kin::GeometryError& error) {
@@ -316,6 +322,7 @@ void Twin::AddController(const io::Scenario& scenario, const io::ControllerSpec&
   context.slave_forces = slave_forces_ ? &slave_forces_->readings() : nullptr;
   context.joint_reading_std_rad = scenario.sensors_enabled ? &reading_std_rad_ : nullptr;
   context.master_model = &*master_model_;
+  context.calibration_prior = calibration_prior_ ? &*calibration_prior_ : nullptr;
   context.control_rate_hz = scenario.control_rate_hz;
   context.duration_s = scenario.duration_s;
   context.log_wall_clock = scenario.log_solve_time;

@@ -75,7 +75,8 @@ class Twin {
 
   const io::Scenario& scenario_;
   kin::MasterJointArray reading_std_rad_{};  // the sensors' random error, for controllers
-  kin::AsBuiltDevice device_;                // the device simulated
+  std::optional<kin::FusedCalibrationPrior> calibration_prior_;  // what calibration leaves
+  kin::AsBuiltDevice device_;                                    // the device simulated
   // The device the controllers read the joints through: the nominal one, or with the leg
   // errors the scenario's identification found.
   std::optional<kin::AsBuiltDevice> master_model_;

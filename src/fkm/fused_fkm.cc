@@ -146,11 +146,41 @@ struct Solve {
   bool converged = false;
   double travel = 0.0;  // the steps' sum: a bound on the angle from the seed
   Eigen::Matrix3d R;
-  Eigen::Matrix3d information;  // H^T W H
-  Eigen::Matrix3d covariance;   // its inverse
+  Eigen::Matrix3d information;                           // H^T W H
+  Eigen::Matrix3d covariance;                            // its inverse
+  Eigen::Matrix3d systematic = Eigen::Matrix3d::Zero();  // H^T W diag(var e) W H (the prior's)
   MasterJointArray residual{};  // q - h(R) at the answer (predicted from the last step)
   int iterations = 0;
 };
+
+// H^T W diag(var e_j) W H over the used joints: the prior's errors seen through the weights.
+Eigen::Matrix3d SystematicInformation(const Readings& r, const Measurement& at,
+                                      const FusedCalibrationPrior& prior) {
+  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < r.count; ++k) {
+    const std::size_t j = r.index[static_cast<std::size_t>(k)];
+    const double variance = prior.ReadingVariance(j, r.cos_q[j], r.sin_q[j]);
+    if (!(variance > 0.0)) continue;
+    const Eigen::Vector3d h = at.H.row(static_cast<Eigen::Index>(j)).transpose();
+    S.noalias() += (r.weight[j] * r.weight[j] * variance * h) * h.transpose();
+  }
+  const std::size_t n = prior.joint_coefficients.size();
+  if (n == 0) return S;
+  // M C M^T, column a of M the coefficient's w_j g(q_j) h_j (g: 1, cos q, sin q).
+  Eigen::Matrix<double, 3, Eigen::Dynamic> M(3, static_cast<Eigen::Index>(n));
+  for (std::size_t a = 0; a < n; ++a) {
+    const FusedCalibrationPrior::Coefficient& c = prior.joint_coefficients[a];
+    const std::size_t j = c.joint;
+    const double g = c.component == 0 ? 1.0 : c.component == 1 ? r.cos_q[j] : r.sin_q[j];
+    M.col(static_cast<Eigen::Index>(a)) =
+        (r.weight[j] * g) * at.H.row(static_cast<Eigen::Index>(j)).transpose();
+  }
+  const Eigen::Map<const Eigen::MatrixXd> C(prior.joint_coefficients_rad2.data(),
+                                            static_cast<Eigen::Index>(n),
+                                            static_cast<Eigen::Index>(n));  // symmetric
+  S.noalias() += M * C * M.transpose();
+  return S;
+}
 
 // Gauss-Newton from R0. Converged when the error left after a step is predicted below
 // options.step_tolerance_rad: after the first step d_0, from its square (convergence is
@@ -164,6 +194,7 @@ Solve GaussNewton(const LegGeometries& legs, const Readings& r, const Eigen::Mat
   s.R = R0;
   Measurement at;
   double previous_step = 0.0;
+  const bool with_prior = !options.calibration_prior.empty();
   for (int it = 0; it < options.max_iterations; ++it) {
     if (!MeasureAt(legs.A, legs.B, legs.C, s.R, r.weight, at)) return s;
     Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
@@ -198,6 +229,8 @@ Solve GaussNewton(const LegGeometries& legs, const Readings& r, const Eigen::Mat
                 : step < 1e-4 && step * step < options.step_tolerance_rad * previous_step;
     if (converged) {
       s.converged = true;
+      // The prior's share at this iteration's H (the answer's, to the step just taken).
+      if (with_prior) s.systematic = SystematicInformation(r, at, options.calibration_prior);
       return s;
     }
     previous_step = step;
@@ -206,6 +239,30 @@ Solve GaussNewton(const LegGeometries& legs, const Readings& r, const Eigen::Mat
 }
 
 }  // namespace
+
+std::array<Eigen::Matrix3d, kMasterJointCount> FusedCalibrationPrior::ZeroCovariances() {
+  std::array<Eigen::Matrix3d, kMasterJointCount> zero;
+  for (Eigen::Matrix3d& m : zero) m.setZero();
+  return zero;
+}
+
+bool FusedCalibrationPrior::empty() const {
+  return std::all_of(offset_harmonic_rad2.begin(), offset_harmonic_rad2.end(),
+                     [](const Eigen::Matrix3d& m) { return m.isZero(0.0); }) &&
+         std::all_of(play_var_rad2.begin(), play_var_rad2.end(),
+                     [](double v) { return !(v > 0.0); }) &&
+         rotation_rad2.isZero(0.0) && joint_coefficients.empty();
+}
+
+double FusedCalibrationPrior::ReadingVariance(std::size_t joint, double cos_q, double sin_q) const {
+  Eigen::Vector3d g(1.0, cos_q, sin_q);
+  if (zeroed[joint]) {
+    const SinCosValue at_zero = SinCos(zeroed_at_rad[joint]);
+    g(1) -= at_zero.cos;
+    g(2) -= at_zero.sin;
+  }
+  return g.dot(offset_harmonic_rad2[joint] * g) + play_var_rad2[joint];
+}
 
 MasterJointArray FusedFkmOptions::DefaultFusedReadingStd() {
   // RealisticMasterSensors: sqrt(noise^2 + step^2 / 12) (tests check it against ReadingStd).
@@ -330,7 +387,7 @@ Fit FitOf(const Solve& s, const Readings& readings, const FusedFkmOptions& optio
 
 // `result` filled from an accepted fit `s` (from seed `k`).
 void Accept(const Solve& s, const Fit& fit, const Readings& readings, int k,
-            const FkmOptions& fkm_options, FusedFkmResult& result) {
+            const FkmOptions& fkm_options, const FusedFkmOptions& options, FusedFkmResult& result) {
   // The information's eigenvalues: their product over the cube of their mean.
   const double det = s.information.determinant(), mean = s.information.trace() / 3.0;
   result.conditioning = det > 0.0 && mean > 0.0 ? det / (mean * mean * mean) : 0.0;
@@ -339,6 +396,10 @@ void Accept(const Solve& s, const Fit& fit, const Readings& readings, int k,
                       : SolveStatus::kOk;
   result.R_0E = s.R;
   result.covariance_rad2 = s.covariance;
+  if (!options.calibration_prior.empty()) {
+    result.covariance_rad2 += s.covariance * s.systematic * s.covariance;
+    result.covariance_rad2 += options.calibration_prior.rotation_rad2;
+  }
   // Leg B's angles at the answer: the readings less their residuals, where read.
   const std::size_t b = Index(J::k1B);
   const auto at_answer = [&](std::size_t j) {
@@ -386,7 +447,7 @@ FusedFkmResult FusedFkmOn(const LegGeometries& legs, const MasterJointAngles& q,
     const Fit fit = FitOf(s, readings, options);
     // From the caller's seed, a long way means another branch (as classic tracking does).
     if (!fit.fits || (k == 0 && s.travel > fkm_options.tracking_max_step)) continue;
-    Accept(s, fit, readings, k, fkm_options, result);
+    Accept(s, fit, readings, k, fkm_options, options, result);
     return result;
   }
   static_cast<FkmResult&>(result) = FailedFkmResult(SolveStatus::kNoRealRoot);

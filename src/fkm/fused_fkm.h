@@ -7,9 +7,12 @@
 // sum_i thetadot_ik Z_ik along each RRR leg, so d(theta_k)/d(omega) = [Z1k Z2k Z3k]^-1, and
 // d(theta1A)/d(omega) from Z5A = R v_A. It returns the orientation's covariance (H^T W H)^-1 with
 // the pose: honest when the readings' errors are independent, zero-mean and of the stated sigmas
-// (noise and quantisation), not for offsets, play or harmonics the sigmas do not describe.
+// (noise and quantisation); what calibration leaves (offsets, harmonics, plays, a fixture's
+// rotation) is in it when FusedFkmOptions::calibration_prior says how much.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <vector>
 
 #include <Eigen/Core>
@@ -20,6 +23,37 @@
 #include "src/master/master_geometry.h"
 
 namespace spmtwin::kin {
+
+// What calibration leaves on the readings, as a prior over the devices it could have left:
+// propagated into the fused answer's covariance, not into its weights (the answer is the
+// same). Each used joint's reading is off by
+//   e_j(q) = o_j + c_j (cos q - z_j cos q0_j) + s_j (sin q - z_j sin q0_j) + p_j,
+// zero-mean: a zero offset and an encoder harmonic's residual coefficients (o, c, s), of
+// covariance C_j (z_j = 1 where a one-pose calibration zeroed the reading at q0_j: the
+// harmonic's error there is in the offset), and a play's p_j, independent of them and across
+// joints (but for joint_coefficients); and the whole answer by a common rotation (a fixture's
+// error). rad^2; the rotation's in the base frame.
+struct FusedCalibrationPrior {
+  std::array<Eigen::Matrix3d, kMasterJointCount> offset_harmonic_rad2 = ZeroCovariances();
+  MasterJointArray play_var_rad2{};
+  MasterJointArray zeroed_at_rad{};
+  std::array<bool, kMasterJointCount> zeroed{};
+  Eigen::Matrix3d rotation_rad2 = Eigen::Matrix3d::Zero();
+  // Coefficients known jointly (an identification's, correlated across joints), in place of
+  // their joints' entries in offset_harmonic_rad2: each a joint and a component (0: o, 1: c,
+  // 2: s; not zeroed), and their covariance (rad^2, n x n row by row).
+  struct Coefficient {
+    std::size_t joint = 0;
+    int component = 0;
+  };
+  std::vector<Coefficient> joint_coefficients;
+  std::vector<double> joint_coefficients_rad2;
+
+  bool empty() const;
+  // var e_j at the reading q (rad^2).
+  double ReadingVariance(std::size_t joint, double cos_q, double sin_q) const;
+  static std::array<Eigen::Matrix3d, kMasterJointCount> ZeroCovariances();
+};
 
 struct FusedFkmOptions {
   // Each joint's reading std (rad), in the order of MasterJoint; a joint with 0 (or a
@@ -34,6 +68,9 @@ struct FusedFkmOptions {
   // 1e-3 rad) is on the wrong branch or the readings are inconsistent: the seed is dropped
   // and the solve restarts from leg B's (else C's) serial chain, else the classic model.
   double max_residual_sigmas = 50.0;
+  // Empty: the covariance is the readings' noise alone, (H^T W H)^-1. Else that plus the
+  // prior's share, P H^T W diag(var e_j) W H P + rotation (P = (H^T W H)^-1).
+  FusedCalibrationPrior calibration_prior;
 
   static MasterJointArray DefaultFusedReadingStd();
 };

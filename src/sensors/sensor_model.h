@@ -146,6 +146,10 @@ struct BenchCalibration {
   Eigen::Matrix3d R_reference = Eigen::Matrix3d::Identity();
   Eigen::Vector3d fixture_error_rad = Eigen::Vector3d::Zero();  // rotation vector, base frame
   double fixture_error_std_rad = 0.0;  // > 0: a random error per seed, this std per axis
+  // What is known of such fixtures, for the fused covariance (CalibrationPriorOf): < 0, the
+  // std above (and a fixed error's size); a device file keeps its scenario's std here when it
+  // fixes the error.
+  double fixture_prior_std_rad = -1.0;
   int samples = 200;
 };
 

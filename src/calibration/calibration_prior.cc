@@ -1,0 +1,118 @@
+#include "src/calibration/calibration_prior.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace spmtwin::kin {
+namespace {
+
+// The joint a parameter name names from `start` ("offset_t2B" -> t2B, "harmonic_t1A.cos" ->
+// t1A); -1 when none.
+int JointOf(const std::string& name, std::size_t start) {
+  for (std::size_t j = 0; j < kMasterJointCount; ++j) {
+    const std::string column = kMasterJointColumns[j];
+    if (name.compare(start, column.size(), column) == 0 &&
+        (name.size() == start + column.size() || name[start + column.size()] == '.'))
+      return static_cast<int>(j);
+  }
+  return -1;
+}
+
+bool StartsWith(const std::string& text, const std::string& prefix) {
+  return text.compare(0, prefix.size(), prefix) == 0;
+}
+
+// Where a parameter sits in a joint's (o, c, s): its joint and component, or joint -1.
+struct Slot {
+  int joint = -1;
+  int component = 0;  // 0 offset, 1 harmonic cos, 2 harmonic sin
+};
+Slot SlotOf(const std::string& name) {
+  if (StartsWith(name, "offset_")) return {JointOf(name, 7), 0};
+  if (!StartsWith(name, "harmonic_")) return {};
+  const bool sine = name.size() > 4 && name.compare(name.size() - 4, 4, ".sin") == 0;
+  return {JointOf(name, 9), sine ? 2 : 1};
+}
+
+// The identified parameters' covariance (their stds and correlations, across joints) in place
+// of their priors: each joint's (o, c, s) coefficients solved go to joint_coefficients; a
+// play's corrected width.
+void ApplyIdentified(const IdentificationResult& identified, const MasterSensorSpec& sensors,
+                     FusedCalibrationPrior& prior) {
+  std::vector<int> solved_index(identified.parameters.size(), -1);
+  int solved = 0;
+  for (std::size_t i = 0; i < identified.parameters.size(); ++i) {
+    const IdentifiedParameter& p = identified.parameters[i];
+    if (p.observable || p.from_prior) solved_index[i] = solved++;
+  }
+  std::vector<std::size_t> chosen;  // the parameters that go to joint_coefficients
+  for (std::size_t i = 0; i < identified.parameters.size(); ++i) {
+    const IdentifiedParameter& p = identified.parameters[i];
+    if (solved_index[i] < 0 || !std::isfinite(p.std) ||
+        solved_index[i] >= identified.correlation.rows())
+      continue;
+    const Slot slot = SlotOf(p.name);
+    if (slot.joint >= 0) {
+      const auto j = static_cast<std::size_t>(slot.joint);
+      Eigen::Matrix3d& C = prior.offset_harmonic_rad2[j];
+      C.row(slot.component).setZero();  // the prior's share goes; the data's comes
+      C.col(slot.component).setZero();
+      prior.zeroed[j] = false;
+      prior.joint_coefficients.push_back({j, slot.component});
+      chosen.push_back(i);
+    } else if (StartsWith(p.name, "backlash_")) {
+      const int j = JointOf(p.name, 9);
+      if (j >= 0 && sensors.joints[static_cast<std::size_t>(j)].backlash_rad > 0.0)
+        prior.play_var_rad2[static_cast<std::size_t>(j)] = p.std * p.std / 4.0;
+    }
+  }
+  prior.joint_coefficients_rad2.clear();
+  for (std::size_t i : chosen) {
+    for (std::size_t k : chosen) {
+      prior.joint_coefficients_rad2.push_back(
+          identified.parameters[i].std * identified.parameters[k].std *
+          identified.correlation(solved_index[i], solved_index[k]));
+    }
+  }
+}
+
+}  // namespace
+
+FusedCalibrationPrior CalibrationPriorOf(const MasterSensorSpec& sensors,
+                                         const BenchCalibration& calibration,
+                                         const MasterGeometry& geometry,
+                                         const IdentificationResult* identified, bool by_fixture) {
+  FusedCalibrationPrior prior;
+  if (!calibration.enabled) return prior;
+  MasterJointArray used{};
+  used.fill(1.0);
+  for (MasterJoint joint : {MasterJoint::k2A, MasterJoint::k3A, MasterJoint::k4A, MasterJoint::k5A})
+    used[Index(joint)] = 0.0;
+  FusedMeasurement at_reference;
+  const bool reference_known =
+      FusedMeasurementAt(geometry, calibration.R_reference, used, at_reference);
+  for (std::size_t j = 0; j < kMasterJointCount; ++j) {
+    const JointSensorSpec& spec = sensors.joints[j];
+    const double half_square = spec.harmonic_amplitude_rad * spec.harmonic_amplitude_rad / 2.0;
+    prior.offset_harmonic_rad2[j].diagonal()
+        << spec.residual_offset_std_rad * spec.residual_offset_std_rad,
+        half_square, half_square;
+    prior.zeroed[j] = reference_known && used[j] > 0.0;
+    prior.zeroed_at_rad[j] = prior.zeroed[j] ? at_reference.h[j] : 0.0;
+    prior.play_var_rad2[j] = spec.backlash_rad * spec.backlash_rad / 3.0;
+  }
+  const double fixture_var =
+      calibration.fixture_prior_std_rad >= 0.0
+          ? calibration.fixture_prior_std_rad * calibration.fixture_prior_std_rad
+          : calibration.fixture_error_std_rad * calibration.fixture_error_std_rad +
+                calibration.fixture_error_rad.squaredNorm() / 3.0;
+  prior.rotation_rad2 = fixture_var * Eigen::Matrix3d::Identity();
+  if (identified != nullptr) {
+    ApplyIdentified(*identified, sensors, prior);
+    if (by_fixture) prior.rotation_rad2.setZero();
+  }
+  return prior;
+}
+
+}  // namespace spmtwin::kin

@@ -1,0 +1,27 @@
+// What calibration leaves on each sensed joint's reading, as the fused model's prior
+// (FusedCalibrationPrior, src/fkm/fused_fkm.h): the fused covariance then carries the errors of
+// the device's calibration as well as the readings' noise (issue 23: honest uncertainty).
+#pragma once
+
+#include "src/calibration/identification.h"
+#include "src/fkm/fused_fkm.h"
+#include "src/master/master_geometry.h"
+#include "src/sensors/sensor_model.h"
+
+namespace spmtwin::kin {
+
+// After the one-pose zeroing (`calibration` at its reference pose, through `geometry`): each
+// joint's residual offset (its std), its encoder harmonic (a random phase: A^2 / 2 on each
+// coefficient, zeroed at the joint's reference angle), its play (not corrected: the play at the
+// fixture and the push's half play, b^2 / 3) and the fixture's rotation (its std per axis).
+// After an identification (`identified`, not null), each parameter it solved (observable or
+// from the prior) replaces its prior: an offset and a harmonic's coefficients by their stds
+// (not zeroed), a play by the corrected play's (std / 2)^2; the fixture's rotation stays only
+// for the redundancy procedure (`by_fixture` false), which has no absolute reference.
+// Not carried: the legs' angle errors (their effect through the inverse kinematics).
+FusedCalibrationPrior CalibrationPriorOf(const MasterSensorSpec& sensors,
+                                         const BenchCalibration& calibration,
+                                         const MasterGeometry& geometry,
+                                         const IdentificationResult* identified, bool by_fixture);
+
+}  // namespace spmtwin::kin
