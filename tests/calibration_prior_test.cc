@@ -81,7 +81,14 @@ TEST(CalibrationPrior, AnIdentifiedParameterReplacesItsPrior) {
   EXPECT_DOUBLE_EQ(fixture.offset_harmonic_rad2[a1](0, 0), 0.0);  // the prior's offset gone
   EXPECT_DOUBLE_EQ(fixture.offset_harmonic_rad2[a1](2, 2), std::pow(2e-3, 2) / 2);  // sin kept
   EXPECT_FALSE(fixture.zeroed[a1]);
-  EXPECT_TRUE(fixture.rotation_rad2.isZero(0.0));  // the jig is the reference
+  // The leg error, after the coefficients in the covariance, stepped by its std.
+  ASSERT_EQ(fixture.leg_errors.size(), 1u);
+  EXPECT_EQ(fixture.leg_errors[0].leg, Leg::kB);
+  EXPECT_DOUBLE_EQ(fixture.leg_errors[0].step_rad, 1e-4);
+  EXPECT_NEAR(fixture.leg_errors[0].stepped.params().alpha - geometry.params().alpha, 1e-4, 1e-15);
+  ASSERT_EQ(fixture.joint_coefficients_rad2.size(), 9u);
+  EXPECT_DOUBLE_EQ(fixture.joint_coefficients_rad2[8], 1e-8);  // B.alpha's variance
+  EXPECT_TRUE(fixture.rotation_rad2.isZero(0.0));              // the jig is the reference
   EXPECT_FALSE(CalibrationPriorOf(sensors, calibration, geometry, &identified, false)
                    .rotation_rad2.isZero(0.0));  // redundancy has none of its own
 }

@@ -1,7 +1,9 @@
 #include "src/calibration/calibration_prior.h"
 
 #include <cmath>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace spmtwin::kin {
@@ -35,11 +37,22 @@ Slot SlotOf(const std::string& name) {
   return {JointOf(name, 9), sine ? 2 : 1};
 }
 
+// A leg error's leg and field ("B.alpha" -> leg B, alpha_rad).
+std::optional<std::pair<Leg, double LegErrors::*>> LegErrorOf(const std::string& name) {
+  if (name.size() < 3 || name[1] != '.') return std::nullopt;
+  const Leg leg = name[0] == 'A' ? Leg::kA : name[0] == 'B' ? Leg::kB : Leg::kC;
+  if (name[0] != 'A' && name[0] != 'B' && name[0] != 'C') return std::nullopt;
+  for (const LegErrorAngle& angle : kLegErrorAngles) {
+    if (name.compare(2, std::string::npos, angle.name) == 0) return std::pair{leg, angle.field};
+  }
+  return std::nullopt;
+}
+
 // The identified parameters' covariance (their stds and correlations, across joints) in place
 // of their priors: each joint's (o, c, s) coefficients solved go to joint_coefficients; a
 // play's corrected width.
 void ApplyIdentified(const IdentificationResult& identified, const MasterSensorSpec& sensors,
-                     FusedCalibrationPrior& prior) {
+                     const MasterGeometry& geometry, FusedCalibrationPrior& prior) {
   std::vector<int> solved_index(identified.parameters.size(), -1);
   int solved = 0;
   for (std::size_t i = 0; i < identified.parameters.size(); ++i) {
@@ -47,6 +60,7 @@ void ApplyIdentified(const IdentificationResult& identified, const MasterSensorS
     if (p.observable || p.from_prior) solved_index[i] = solved++;
   }
   std::vector<std::size_t> chosen;  // the parameters that go to joint_coefficients
+  std::vector<std::size_t> legs;    // the leg errors, after them
   for (std::size_t i = 0; i < identified.parameters.size(); ++i) {
     const IdentifiedParameter& p = identified.parameters[i];
     if (solved_index[i] < 0 || !std::isfinite(p.std) ||
@@ -61,11 +75,23 @@ void ApplyIdentified(const IdentificationResult& identified, const MasterSensorS
       prior.zeroed[j] = false;
       prior.joint_coefficients.push_back({j, slot.component});
       chosen.push_back(i);
+    } else if (LegErrorOf(p.name).has_value() && p.std > 0.0) {
+      legs.push_back(i);
     } else if (StartsWith(p.name, "backlash_")) {
       const int j = JointOf(p.name, 9);
       if (j >= 0 && sensors.joints[static_cast<std::size_t>(j)].backlash_rad > 0.0)
         prior.play_var_rad2[static_cast<std::size_t>(j)] = p.std * p.std / 4.0;
     }
+  }
+  // Each leg error's step: the identified device with that error moved by its std.
+  const AsBuiltDevice device(geometry, identified.errors);
+  for (std::size_t i : legs) {
+    const IdentifiedParameter& p = identified.parameters[i];
+    const auto [leg, field] = *LegErrorOf(p.name);
+    AsBuiltErrors errors = identified.errors;
+    errors[leg].*field += p.std;
+    prior.leg_errors.push_back({leg, p.std, AsBuiltDevice(geometry, errors).leg(leg)});
+    chosen.push_back(i);
   }
   prior.joint_coefficients_rad2.clear();
   for (std::size_t i : chosen) {
@@ -109,7 +135,7 @@ FusedCalibrationPrior CalibrationPriorOf(const MasterSensorSpec& sensors,
                 calibration.fixture_error_rad.squaredNorm() / 3.0;
   prior.rotation_rad2 = fixture_var * Eigen::Matrix3d::Identity();
   if (identified != nullptr) {
-    ApplyIdentified(*identified, sensors, prior);
+    ApplyIdentified(*identified, sensors, geometry, prior);
     if (by_fixture) prior.rotation_rad2.setZero();
   }
   return prior;

@@ -16,9 +16,11 @@ namespace spmtwin::kin {
 // fixture and the push's half play, b^2 / 3) and the fixture's rotation (its std per axis).
 // After an identification (`identified`, not null), each parameter it solved (observable or
 // from the prior) replaces its prior: an offset and a harmonic's coefficients by their stds
-// (not zeroed), a play by the corrected play's (std / 2)^2; the fixture's rotation stays only
-// for the redundancy procedure (`by_fixture` false), which has no absolute reference.
-// Not carried: the legs' angle errors (their effect through the inverse kinematics).
+// (not zeroed), with their correlations across joints and with the legs' angle errors it
+// solved (each stepped by its std on the identified device, its share taken through the
+// readings' change at every answer), a play by the corrected play's (std / 2)^2; the fixture's
+// rotation stays only for the redundancy procedure (`by_fixture` false), which has no absolute
+// reference.
 FusedCalibrationPrior CalibrationPriorOf(const MasterSensorSpec& sensors,
                                          const BenchCalibration& calibration,
                                          const MasterGeometry& geometry,

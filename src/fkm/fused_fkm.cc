@@ -154,7 +154,8 @@ struct Solve {
 };
 
 // H^T W diag(var e_j) W H over the used joints: the prior's errors seen through the weights.
-Eigen::Matrix3d SystematicInformation(const Readings& r, const Measurement& at,
+Eigen::Matrix3d SystematicInformation(const LegGeometries& legs, const Readings& r,
+                                      const Measurement& at, const Eigen::Matrix3d& R,
                                       const FusedCalibrationPrior& prior) {
   Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
   for (int k = 0; k < r.count; ++k) {
@@ -164,16 +165,37 @@ Eigen::Matrix3d SystematicInformation(const Readings& r, const Measurement& at,
     const Eigen::Vector3d h = at.H.row(static_cast<Eigen::Index>(j)).transpose();
     S.noalias() += (r.weight[j] * r.weight[j] * variance * h) * h.transpose();
   }
-  const std::size_t n = prior.joint_coefficients.size();
-  if (n == 0) return S;
-  // M C M^T, column a of M the coefficient's w_j g(q_j) h_j (g: 1, cos q, sin q).
+  const std::size_t coefficients = prior.joint_coefficients.size();
+  const std::size_t n = coefficients + prior.leg_errors.size();
+  if (n == 0 || prior.joint_coefficients_rad2.size() != n * n) return S;
+  // M C M^T, column a of M the parameter's sum_j w_j (de_j / dp_a) h_j: for a coefficient
+  // g(q_j) (g: 1, cos q, sin q), for a leg error its readings' change across its step.
   Eigen::Matrix<double, 3, Eigen::Dynamic> M(3, static_cast<Eigen::Index>(n));
-  for (std::size_t a = 0; a < n; ++a) {
+  for (std::size_t a = 0; a < coefficients; ++a) {
     const FusedCalibrationPrior::Coefficient& c = prior.joint_coefficients[a];
     const std::size_t j = c.joint;
     const double g = c.component == 0 ? 1.0 : c.component == 1 ? r.cos_q[j] : r.sin_q[j];
     M.col(static_cast<Eigen::Index>(a)) =
         (r.weight[j] * g) * at.H.row(static_cast<Eigen::Index>(j)).transpose();
+  }
+  Measurement stepped;
+  for (std::size_t e = 0; e < prior.leg_errors.size(); ++e) {
+    const FusedCalibrationPrior::LegErrorStep& step = prior.leg_errors[e];
+    const auto column = static_cast<Eigen::Index>(coefficients + e);
+    M.col(column).setZero();
+    const bool measured = MeasureAt(
+        step.leg == Leg::kA ? step.stepped : legs.A, step.leg == Leg::kB ? step.stepped : legs.B,
+        step.leg == Leg::kC ? step.stepped : legs.C, R, r.weight, stepped);
+    if (!measured) continue;
+    for (int k = 0; k < r.count; ++k) {
+      const std::size_t j = r.index[static_cast<std::size_t>(k)];
+      const double dh =
+          ResidualAngle(stepped.sin_h[j] * at.cos_h[j] - stepped.cos_h[j] * at.sin_h[j],
+                        stepped.cos_h[j] * at.cos_h[j] + stepped.sin_h[j] * at.sin_h[j]);
+      if (dh == 0.0) continue;
+      M.col(column) +=
+          (r.weight[j] * dh / step.step_rad) * at.H.row(static_cast<Eigen::Index>(j)).transpose();
+    }
   }
   const Eigen::Map<const Eigen::MatrixXd> C(prior.joint_coefficients_rad2.data(),
                                             static_cast<Eigen::Index>(n),
@@ -196,7 +218,8 @@ Solve GaussNewton(const LegGeometries& legs, const Readings& r, const Eigen::Mat
   double previous_step = 0.0;
   const bool with_prior = !options.calibration_prior.empty();
   for (int it = 0; it < options.max_iterations; ++it) {
-    if (!MeasureAt(legs.A, legs.B, legs.C, s.R, r.weight, at)) return s;
+    const Eigen::Matrix3d R_measured = s.R;
+    if (!MeasureAt(legs.A, legs.B, legs.C, R_measured, r.weight, at)) return s;
     Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
     for (int k = 0; k < r.count; ++k) {
@@ -230,7 +253,9 @@ Solve GaussNewton(const LegGeometries& legs, const Readings& r, const Eigen::Mat
     if (converged) {
       s.converged = true;
       // The prior's share at this iteration's H (the answer's, to the step just taken).
-      if (with_prior) s.systematic = SystematicInformation(r, at, options.calibration_prior);
+      if (with_prior) {
+        s.systematic = SystematicInformation(legs, r, at, R_measured, options.calibration_prior);
+      }
       return s;
     }
     previous_step = step;
@@ -251,7 +276,7 @@ bool FusedCalibrationPrior::empty() const {
                      [](const Eigen::Matrix3d& m) { return m.isZero(0.0); }) &&
          std::all_of(play_var_rad2.begin(), play_var_rad2.end(),
                      [](double v) { return !(v > 0.0); }) &&
-         rotation_rad2.isZero(0.0) && joint_coefficients.empty();
+         rotation_rad2.isZero(0.0) && joint_coefficients.empty() && leg_errors.empty();
 }
 
 double FusedCalibrationPrior::ReadingVariance(std::size_t joint, double cos_q, double sin_q) const {

@@ -31,8 +31,9 @@ namespace spmtwin::kin {
 // zero-mean: a zero offset and an encoder harmonic's residual coefficients (o, c, s), of
 // covariance C_j (z_j = 1 where a one-pose calibration zeroed the reading at q0_j: the
 // harmonic's error there is in the offset), and a play's p_j, independent of them and across
-// joints (but for joint_coefficients); and the whole answer by a common rotation (a fixture's
-// error). rad^2; the rotation's in the base frame.
+// joints (but for joint_coefficients); errors of the legs' angles the solver's geometry has,
+// through each reading's derivative (leg_errors); and the whole answer by a common rotation
+// (a fixture's error). rad^2; the rotation's in the base frame.
 struct FusedCalibrationPrior {
   std::array<Eigen::Matrix3d, kMasterJointCount> offset_harmonic_rad2 = ZeroCovariances();
   MasterJointArray play_var_rad2{};
@@ -47,6 +48,16 @@ struct FusedCalibrationPrior {
     int component = 0;
   };
   std::vector<Coefficient> joint_coefficients;
+  // Leg errors known jointly with them, after them in the covariance: each the leg it moves
+  // and that leg's geometry with the error moved by `step_rad` (its reading errors'
+  // derivative is taken across the step at every answer).
+  struct LegErrorStep {
+    Leg leg = Leg::kB;
+    double step_rad = 0.0;
+    MasterGeometry stepped;
+  };
+  std::vector<LegErrorStep> leg_errors;
+  // The covariance (rad^2) of the coefficients, then the leg errors: n x n, row by row.
   std::vector<double> joint_coefficients_rad2;
 
   bool empty() const;
