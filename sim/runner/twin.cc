@@ -294,11 +294,12 @@ std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenari
     }
     stage->SetIdentification(result, scenario.identification.fixture ? "fixture" : "redundancy",
                              reading_std_rad_);
-    calibration_prior_ =
-        kin::CalibrationPriorOf(scenario.sensors, scenario.calibration, scenario.geometry, &result,
-                                scenario.identification.fixture);
     try {  // the identified leg errors: the device the controllers read the joints through
       master_model_.emplace(scenario.geometry, result.errors);
+      // What it leaves for the fused covariance (each leg error stepped by its std).
+      calibration_prior_ =
+          kin::CalibrationPriorOf(scenario.sensors, scenario.calibration, scenario.geometry,
+                                  &result, scenario.identification.fixture);
     } catch (const kin::GeometryError& error) {
       throw io::InputError(fmt::format(
           "{}: calibration.identification: the identified leg errors make no device: {}",

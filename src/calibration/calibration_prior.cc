@@ -83,8 +83,8 @@ void ApplyIdentified(const IdentificationResult& identified, const MasterSensorS
         prior.play_var_rad2[static_cast<std::size_t>(j)] = p.std * p.std / 4.0;
     }
   }
-  // Each leg error's step: the identified device with that error moved by its std.
-  const AsBuiltDevice device(geometry, identified.errors);
+  // Each leg error's step: the identified device with that error moved by its std (throws
+  // GeometryError when that makes no device).
   for (std::size_t i : legs) {
     const IdentifiedParameter& p = identified.parameters[i];
     const auto [leg, field] = *LegErrorOf(p.name);

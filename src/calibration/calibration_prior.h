@@ -20,7 +20,8 @@ namespace spmtwin::kin {
 // solved (each stepped by its std on the identified device, its share taken through the
 // readings' change at every answer), a play by the corrected play's (std / 2)^2; the fixture's
 // rotation stays only for the redundancy procedure (`by_fixture` false), which has no absolute
-// reference.
+// reference. Throws GeometryError when an identified leg error, stepped by its std, makes no
+// device.
 FusedCalibrationPrior CalibrationPriorOf(const MasterSensorSpec& sensors,
                                          const BenchCalibration& calibration,
                                          const MasterGeometry& geometry,
