@@ -2,51 +2,10 @@
 
 #include <cmath>
 #include <optional>
-#include <string>
-#include <utility>
 #include <vector>
 
 namespace spmtwin::kin {
 namespace {
-
-// The joint a parameter name names from `start` ("offset_t2B" -> t2B, "harmonic_t1A.cos" ->
-// t1A); -1 when none.
-int JointOf(const std::string& name, std::size_t start) {
-  for (std::size_t j = 0; j < kMasterJointCount; ++j) {
-    const std::string column = kMasterJointColumns[j];
-    if (name.compare(start, column.size(), column) == 0 &&
-        (name.size() == start + column.size() || name[start + column.size()] == '.'))
-      return static_cast<int>(j);
-  }
-  return -1;
-}
-
-bool StartsWith(const std::string& text, const std::string& prefix) {
-  return text.compare(0, prefix.size(), prefix) == 0;
-}
-
-// Where a parameter sits in a joint's (o, c, s): its joint and component, or joint -1.
-struct Slot {
-  int joint = -1;
-  int component = 0;  // 0 offset, 1 harmonic cos, 2 harmonic sin
-};
-Slot SlotOf(const std::string& name) {
-  if (StartsWith(name, "offset_")) return {JointOf(name, 7), 0};
-  if (!StartsWith(name, "harmonic_")) return {};
-  const bool sine = name.size() > 4 && name.compare(name.size() - 4, 4, ".sin") == 0;
-  return {JointOf(name, 9), sine ? 2 : 1};
-}
-
-// A leg error's leg and field ("B.alpha" -> leg B, alpha_rad).
-std::optional<std::pair<Leg, double LegErrors::*>> LegErrorOf(const std::string& name) {
-  if (name.size() < 3 || name[1] != '.') return std::nullopt;
-  const Leg leg = name[0] == 'A' ? Leg::kA : name[0] == 'B' ? Leg::kB : Leg::kC;
-  if (name[0] != 'A' && name[0] != 'B' && name[0] != 'C') return std::nullopt;
-  for (const LegErrorAngle& angle : kLegErrorAngles) {
-    if (name.compare(2, std::string::npos, angle.name) == 0) return std::pair{leg, angle.field};
-  }
-  return std::nullopt;
-}
 
 // The identified parameters' covariance (their stds and correlations, across joints) in place
 // of their priors: each joint's (o, c, s) coefficients solved go to joint_coefficients; a
@@ -63,34 +22,35 @@ void ApplyIdentified(const IdentificationResult& identified, const MasterSensorS
   std::vector<std::size_t> legs;    // the leg errors, after them
   for (std::size_t i = 0; i < identified.parameters.size(); ++i) {
     const IdentifiedParameter& p = identified.parameters[i];
-    if (solved_index[i] < 0 || !std::isfinite(p.std) ||
+    const std::optional<ParameterRef> where = FindIdentifiableParameter(p.name);
+    if (!where || solved_index[i] < 0 || !std::isfinite(p.std) ||
         solved_index[i] >= identified.correlation.rows())
       continue;
-    const Slot slot = SlotOf(p.name);
-    if (slot.joint >= 0) {
-      const auto j = static_cast<std::size_t>(slot.joint);
+    if (where->offset_joint >= 0 || where->harmonic_joint >= 0) {
+      const bool offset = where->offset_joint >= 0;
+      const auto j = static_cast<std::size_t>(offset ? where->offset_joint : where->harmonic_joint);
+      const int component = offset ? 0 : where->sine ? 2 : 1;  // (o, c, s)
       Eigen::Matrix3d& C = prior.offset_harmonic_rad2[j];
-      C.row(slot.component).setZero();  // the prior's share goes; the data's comes
-      C.col(slot.component).setZero();
+      C.row(component).setZero();  // the prior's share goes; the data's comes
+      C.col(component).setZero();
       prior.zeroed[j] = false;
-      prior.joint_coefficients.push_back({j, slot.component});
+      prior.joint_coefficients.push_back({j, component});
       chosen.push_back(i);
-    } else if (LegErrorOf(p.name).has_value() && p.std > 0.0) {
+    } else if (where->backlash_joint >= 0) {
+      const auto j = static_cast<std::size_t>(where->backlash_joint);
+      if (sensors.joints[j].backlash_rad > 0.0) prior.play_var_rad2[j] = p.std * p.std / 4.0;
+    } else if (where->field != nullptr && p.std > 0.0) {
       legs.push_back(i);
-    } else if (StartsWith(p.name, "backlash_")) {
-      const int j = JointOf(p.name, 9);
-      if (j >= 0 && sensors.joints[static_cast<std::size_t>(j)].backlash_rad > 0.0)
-        prior.play_var_rad2[static_cast<std::size_t>(j)] = p.std * p.std / 4.0;
     }
   }
   // Each leg error's step: the identified device with that error moved by its std (throws
   // GeometryError when that makes no device).
   for (std::size_t i : legs) {
     const IdentifiedParameter& p = identified.parameters[i];
-    const auto [leg, field] = *LegErrorOf(p.name);
+    const ParameterRef where = *FindIdentifiableParameter(p.name);
     AsBuiltErrors errors = identified.errors;
-    errors[leg].*field += p.std;
-    prior.leg_errors.push_back({leg, p.std, AsBuiltDevice(geometry, errors).leg(leg)});
+    errors[where.leg].*where.field += p.std;
+    prior.leg_errors.push_back({where.leg, p.std, AsBuiltDevice(geometry, errors).leg(where.leg)});
     chosen.push_back(i);
   }
   prior.joint_coefficients_rad2.clear();

@@ -23,17 +23,6 @@ namespace {
 
 using J = MasterJoint;
 
-// Where a named parameter lives.
-struct ParameterRef {
-  std::string name;
-  int offset_joint = -1;    // a zero offset: the joint's index
-  int harmonic_joint = -1;  // a harmonic coefficient: the joint's index
-  int backlash_joint = -1;  // a play's width: the joint's index
-  bool sine = false;        //   its sin (else cos) coefficient
-  Leg leg = Leg::kB;        // else a leg's angle error
-  double LegErrors::*field = nullptr;
-};
-
 std::vector<ParameterRef> AllParameters() {
   std::vector<ParameterRef> all;
   for (J joint : {J::k1A, J::k1B, J::k2B, J::k3B, J::k1C, J::k2C, J::k3C}) {
@@ -263,6 +252,13 @@ struct LmFunctor {
 
 }  // namespace
 
+std::optional<ParameterRef> FindIdentifiableParameter(const std::string& name) {
+  for (const ParameterRef& p : AllParameters()) {
+    if (p.name == name) return p;
+  }
+  return std::nullopt;
+}
+
 std::vector<std::string> IdentifiableParameterNames() {
   std::vector<std::string> names;
   for (const ParameterRef& p : AllParameters()) names.push_back(p.name);
@@ -286,15 +282,13 @@ namespace {
 // The parameters asked, by name, each once.
 std::string AskedParameters(const IdentificationOptions& options,
                             std::vector<ParameterRef>& asked) {
-  const std::vector<ParameterRef> all = AllParameters();
   for (const std::string& name : options.parameters) {
-    const auto it =
-        std::find_if(all.begin(), all.end(), [&](const ParameterRef& p) { return p.name == name; });
-    if (it == all.end()) return "unknown parameter '" + name + "'";
+    const std::optional<ParameterRef> parameter = FindIdentifiableParameter(name);
+    if (!parameter) return "unknown parameter '" + name + "'";
     if (std::any_of(asked.begin(), asked.end(),
                     [&](const ParameterRef& p) { return p.name == name; }))
       return "parameter '" + name + "' is asked twice";
-    asked.push_back(*it);
+    asked.push_back(*parameter);
   }
   if (asked.empty()) return "no parameter to identify";
   if (!std::isfinite(options.leg_error_prior_std_rad) || options.leg_error_prior_std_rad < 0.0)

@@ -50,6 +50,20 @@ namespace spmtwin::kin {
 //     (a leg's angle errors, rad: LegErrors).
 std::vector<std::string> IdentifiableParameterNames();
 
+// Where a named parameter lives: a sensed joint's zero offset, harmonic coefficient or play
+// (the joint's index in the order of MasterJoint), else a leg's angle error (its field).
+struct ParameterRef {
+  std::string name;
+  int offset_joint = -1;    // a zero offset: the joint's index
+  int harmonic_joint = -1;  // a harmonic coefficient: the joint's index
+  int backlash_joint = -1;  // a play's width: the joint's index
+  bool sine = false;        //   its sin (else cos) coefficient
+  Leg leg = Leg::kB;        // else a leg's angle error
+  double LegErrors::*field = nullptr;
+};
+// The parameter of that name (IdentifiableParameterNames), or none.
+std::optional<ParameterRef> FindIdentifiableParameter(const std::string& name);
+
 struct BenchData {
   // One per pose, in the order the poses were visited (a play's direction is read from it);
   // the sensed joints' columns read.
