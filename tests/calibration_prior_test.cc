@@ -34,7 +34,7 @@ FusedCalibrationPrior OnePosePrior(const MasterGeometry& geometry) {
   BenchCalibration calibration;
   calibration.enabled = true;
   calibration.fixture_error_std_rad = 0.05 * kDeg;
-  return CalibrationPriorOf(sensors, calibration, geometry, nullptr, false);
+  return CalibrationPriorOf(sensors, calibration, geometry, nullptr);
 }
 
 TEST(CalibrationPrior, OnePoseCalibrationGivesEachSourceItsVariance) {
@@ -54,7 +54,7 @@ TEST(CalibrationPrior, OnePoseCalibrationGivesEachSourceItsVariance) {
   const double away = prior.ReadingVariance(b1, std::cos(home + 0.5), std::sin(home + 0.5));
   EXPECT_NEAR(away - at_home, std::pow(0.2 * kDeg, 2) * (1 - std::cos(0.5)), 1e-15);
   // No calibration: nothing is known to be left.
-  EXPECT_TRUE(CalibrationPriorOf({}, BenchCalibration{}, geometry, nullptr, false).empty());
+  EXPECT_TRUE(CalibrationPriorOf({}, BenchCalibration{}, geometry, nullptr).empty());
 }
 
 TEST(CalibrationPrior, AnIdentifiedParameterReplacesItsPrior) {
@@ -73,7 +73,7 @@ TEST(CalibrationPrior, AnIdentifiedParameterReplacesItsPrior) {
   identified.correlation = Eigen::Matrix3d::Identity();
   identified.correlation(0, 2) = identified.correlation(2, 0) = 0.5;
   const FusedCalibrationPrior fixture =
-      CalibrationPriorOf(sensors, calibration, geometry, &identified, true);
+      CalibrationPriorOf(sensors, calibration, geometry, &identified);
   const std::size_t a1 = Index(MasterJoint::k1A);
   ASSERT_EQ(fixture.joint_coefficients.size(), 2u);
   EXPECT_EQ(fixture.joint_coefficients[1].component, 1);
@@ -88,9 +88,49 @@ TEST(CalibrationPrior, AnIdentifiedParameterReplacesItsPrior) {
   EXPECT_NEAR(fixture.leg_errors[0].stepped.params().alpha - geometry.params().alpha, 1e-4, 1e-15);
   ASSERT_EQ(fixture.joint_coefficients_rad2.size(), 9u);
   EXPECT_DOUBLE_EQ(fixture.joint_coefficients_rad2[8], 1e-8);  // B.alpha's variance
-  EXPECT_TRUE(fixture.rotation_rad2.isZero(0.0));              // the jig is the reference
-  EXPECT_FALSE(CalibrationPriorOf(sensors, calibration, geometry, &identified, false)
-                   .rotation_rad2.isZero(0.0));  // redundancy has none of its own
+  // t1B, t2B, t3B and t1C keep the zeroing's offsets: the fixture's rotation is still in them.
+  EXPECT_TRUE(fixture.rotation_rad2.isApprox(1e-6 * Eigen::Matrix3d::Identity()));
+}
+
+// The fixture's rotation reaches the answer through the offsets the zeroing set: an offset the
+// identification solved carries none of it, and an answer that reads only such joints gets none.
+TEST(CalibrationPrior, TheFixtureRotationLeavesWithTheOffsetsItWasIn) {
+  const MasterGeometry geometry = MasterGeometry::Default();
+  const AsBuiltDevice device = AsBuiltDevice::Nominal(geometry);
+  BenchCalibration calibration;
+  calibration.enabled = true;
+  calibration.fixture_error_std_rad = 1e-3;
+  IdentificationResult identified;
+  for (const char* joint : {"t1A", "t1B", "t2B", "t3B", "t1C"})
+    identified.parameters.push_back({std::string("offset_") + joint, true, false, 0.0, 1e-4});
+  identified.correlation = Eigen::MatrixXd::Identity(5, 5);
+  FusedFkmOptions solved, one_left, zeroed_only;
+  solved.calibration_prior = CalibrationPriorOf({}, calibration, geometry, &identified);
+  identified.parameters[3].observable = false;  // t3B's offset not solved: still the zeroing's
+  identified.parameters[3].std = INFINITY;
+  one_left.calibration_prior = CalibrationPriorOf({}, calibration, geometry, &identified);
+  zeroed_only.calibration_prior = CalibrationPriorOf({}, calibration, geometry, nullptr);
+  // t2C and t3C were zeroed and not identified (the fused model reads neither by default).
+  const auto kept = [](std::size_t j, bool t3B) {
+    return j == Index(MasterJoint::k2C) || j == Index(MasterJoint::k3C) ||
+           (t3B && j == Index(MasterJoint::k3B));
+  };
+  for (std::size_t j = 0; j < kMasterJointCount; ++j) {
+    EXPECT_EQ(solved.calibration_prior.rotation_via_offset[j], kept(j, false))
+        << kMasterJointColumns[j];
+    EXPECT_EQ(one_left.calibration_prior.rotation_via_offset[j], kept(j, true))
+        << kMasterJointColumns[j];
+  }
+  const Eigen::Matrix3d R = RotatedBy(Eigen::Vector3d(0.2, -0.1, 0.3), Eigen::Matrix3d::Identity());
+  const MasterJointAngles q = *DeviceReadings(device, {}, R);
+  const FusedFkmResult a = FusedFkm(geometry, q, nullptr, {}, solved);
+  const FusedFkmResult b = FusedFkm(geometry, q, nullptr, {}, one_left);
+  ASSERT_EQ(a.status, SolveStatus::kOk);
+  ASSERT_EQ(b.status, SolveStatus::kOk);
+  // t3B is read: the whole rotation (1e-6 rad^2 per axis) on top of what the offsets leave.
+  EXPECT_NEAR((b.covariance_rad2 - a.covariance_rad2).trace(), 3e-6, 3e-7);
+  EXPECT_GT(FusedFkm(geometry, q, nullptr, {}, zeroed_only).covariance_rad2.trace(),
+            a.covariance_rad2.trace() + 2.9e-6);
 }
 
 TEST(CalibrationPrior, TheAnswerIsTheSameAndTheCovarianceIsTheSandwich) {

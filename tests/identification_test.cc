@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "src/calibration/bench_procedure.h"
 #include "src/fkm/fused_fkm.h"
 #include "src/fkm/serial_fkm.h"
 #include "src/master/workspace.h"
@@ -426,6 +427,26 @@ TEST(IdentificationObservability, WellSpreadPosesDetermineEveryOffset) {
   EXPECT_GE(r.condition_number, 1.0);
   for (const IdentifiedParameter& p : r.parameters) EXPECT_TRUE(p.observable) << p.name;
   ExpectOnlyDeterminedNumbers(r);
+}
+
+// The bench averages samples_per_pose readings at each pose: the identification weighs each
+// mean by its own std (the single reading's over sqrt(n)), so on a device whose readings have
+// only their noise and quantisation the weighted residual is ~1 for any n (it read 1/sqrt(n)
+// when the single reading's std was used, and every parameter's std came out sqrt(n) too wide).
+TEST(IdentificationOnBench, TheMeanOfEachPoseIsWeighedByItsOwnStd) {
+  const AsBuiltDevice device = AsBuiltDevice::Nominal(Nominal());
+  for (int samples : {1, 10, 40}) {
+    MasterSensorModel sensors(RealisticMasterSensors(3));
+    BenchProcedure procedure;
+    procedure.enabled = true;
+    procedure.poses = 150;
+    procedure.samples_per_pose = samples;
+    procedure.parameters = kOffsets;
+    const IdentificationResult r = IdentifyOnBench(sensors, device, procedure, 5);
+    ASSERT_EQ(r.status, SolveStatus::kOk) << r.message;
+    EXPECT_GT(r.rms_weighted_residual, 0.8) << samples << " samples per pose";
+    EXPECT_LT(r.rms_weighted_residual, 1.25) << samples << " samples per pose";
+  }
 }
 
 }  // namespace

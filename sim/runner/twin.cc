@@ -279,8 +279,8 @@ std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenari
       throw io::InputError(scenario.source + ": calibration: the reference pose is unreachable");
     }
     fixture_error_rad = error.norm();
-    calibration_prior_ = kin::CalibrationPriorOf(scenario.sensors, scenario.calibration,
-                                                 scenario.geometry, nullptr, false);
+    calibration_prior_ =
+        kin::CalibrationPriorOf(scenario.sensors, scenario.calibration, scenario.geometry, nullptr);
   }
   kin::MasterSensorModel& sensors = *model;
   auto stage = std::make_unique<MasterSensorStage>(*master_, std::move(model), fixture_error_rad);
@@ -297,9 +297,8 @@ std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenari
     try {  // the identified leg errors: the device the controllers read the joints through
       master_model_.emplace(scenario.geometry, result.errors);
       // What it leaves for the fused covariance (each leg error stepped by its std).
-      calibration_prior_ =
-          kin::CalibrationPriorOf(scenario.sensors, scenario.calibration, scenario.geometry,
-                                  &result, scenario.identification.fixture);
+      calibration_prior_ = kin::CalibrationPriorOf(scenario.sensors, scenario.calibration,
+                                                   scenario.geometry, &result);
     } catch (const kin::GeometryError& error) {
       throw io::InputError(fmt::format(
           "{}: calibration.identification: the identified leg errors make no device: {}",

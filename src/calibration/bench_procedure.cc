@@ -1,5 +1,7 @@
 #include "src/calibration/bench_procedure.h"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -12,8 +14,13 @@ IdentificationResult IdentifyOnBench(MasterSensorModel& sensors, const AsBuiltDe
                                      const BenchProcedure& procedure, std::uint32_t seed) {
   BenchData data;
   IdentificationOptions options;
+  // Each pose's reading is the mean of samples_per_pose readings: its std is the single
+  // reading's over sqrt(samples_per_pose) (the noise dithers the quantisation: >= 0.3 of a step
+  // on the realistic encoders, so the steps' errors average out as the noise does).
+  const double per_mean =
+      1.0 / std::sqrt(static_cast<double>(std::max(procedure.samples_per_pose, 1)));
   for (MasterJoint joint : procedure.joints) {
-    options.reading_std_rad[Index(joint)] = ReadingStd(sensors.spec()[joint]);
+    options.reading_std_rad[Index(joint)] = ReadingStd(sensors.spec()[joint]) * per_mean;
     if (procedure.parameters.empty())
       options.parameters.push_back(std::string("offset_") + kMasterJointColumns[Index(joint)]);
   }

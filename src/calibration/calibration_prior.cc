@@ -9,7 +9,7 @@ namespace {
 
 // The identified parameters' covariance (their stds and correlations, across joints) in place
 // of their priors: each joint's (o, c, s) coefficients solved go to joint_coefficients; a
-// play's corrected width.
+// play's corrected width; a solved offset no longer carries the fixture's rotation.
 void ApplyIdentified(const IdentificationResult& identified, const MasterSensorSpec& sensors,
                      const MasterGeometry& geometry, FusedCalibrationPrior& prior) {
   std::vector<int> solved_index(identified.parameters.size(), -1);
@@ -33,6 +33,7 @@ void ApplyIdentified(const IdentificationResult& identified, const MasterSensorS
       Eigen::Matrix3d& C = prior.offset_harmonic_rad2[j];
       C.row(component).setZero();  // the prior's share goes; the data's comes
       C.col(component).setZero();
+      if (offset) prior.rotation_via_offset[j] = false;
       prior.zeroed[j] = false;
       prior.joint_coefficients.push_back({j, component});
       chosen.push_back(i);
@@ -68,7 +69,7 @@ void ApplyIdentified(const IdentificationResult& identified, const MasterSensorS
 FusedCalibrationPrior CalibrationPriorOf(const MasterSensorSpec& sensors,
                                          const BenchCalibration& calibration,
                                          const MasterGeometry& geometry,
-                                         const IdentificationResult* identified, bool by_fixture) {
+                                         const IdentificationResult* identified) {
   FusedCalibrationPrior prior;
   if (!calibration.enabled) return prior;
   MasterJointArray used{};
@@ -86,6 +87,7 @@ FusedCalibrationPrior CalibrationPriorOf(const MasterSensorSpec& sensors,
         half_square, half_square;
     prior.zeroed[j] = reference_known && used[j] > 0.0;
     prior.zeroed_at_rad[j] = prior.zeroed[j] ? at_reference.h[j] : 0.0;
+    prior.rotation_via_offset[j] = used[j] > 0.0;
     prior.play_var_rad2[j] = spec.backlash_rad * spec.backlash_rad / 3.0;
   }
   const double fixture_var =
@@ -96,7 +98,6 @@ FusedCalibrationPrior CalibrationPriorOf(const MasterSensorSpec& sensors,
   prior.rotation_rad2 = fixture_var * Eigen::Matrix3d::Identity();
   if (identified != nullptr) {
     ApplyIdentified(*identified, sensors, geometry, prior);
-    if (by_fixture) prior.rotation_rad2.setZero();
   }
   return prior;
 }

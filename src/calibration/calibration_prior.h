@@ -18,13 +18,14 @@ namespace spmtwin::kin {
 // from the prior) replaces its prior: an offset and a harmonic's coefficients by their stds
 // (not zeroed), with their correlations across joints and with the legs' angle errors it
 // solved (each stepped by its std on the identified device, its share taken through the
-// readings' change at every answer), a play by the corrected play's (std / 2)^2; the fixture's
-// rotation stays only for the redundancy procedure (`by_fixture` false), which has no absolute
-// reference. Throws GeometryError when an identified leg error, stepped by its std, makes no
-// device.
+// readings' change at every answer), a play by the corrected play's (std / 2)^2. The fixture's
+// rotation is in the offsets the zeroing set: a solved offset no longer carries it (either
+// procedure: the redundancy's closure over many poses fixes the offsets as the jig does, and
+// their covariance carries what is left), and an answer that reads no other gets none of it.
+// Throws GeometryError when an identified leg error, stepped by its std, makes no device.
 FusedCalibrationPrior CalibrationPriorOf(const MasterSensorSpec& sensors,
                                          const BenchCalibration& calibration,
                                          const MasterGeometry& geometry,
-                                         const IdentificationResult* identified, bool by_fixture);
+                                         const IdentificationResult* identified);
 
 }  // namespace spmtwin::kin

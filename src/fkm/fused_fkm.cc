@@ -423,7 +423,11 @@ void Accept(const Solve& s, const Fit& fit, const Readings& readings, int k,
   result.covariance_rad2 = s.covariance;
   if (!options.calibration_prior.empty()) {
     result.covariance_rad2 += s.covariance * s.systematic * s.covariance;
-    result.covariance_rad2 += options.calibration_prior.rotation_rad2;
+    bool fixture_reaches = false;
+    for (std::size_t j = 0; j < kMasterJointCount; ++j)
+      fixture_reaches |=
+          readings.weight[j] > 0.0 && options.calibration_prior.rotation_via_offset[j];
+    if (fixture_reaches) result.covariance_rad2 += options.calibration_prior.rotation_rad2;
   }
   // Leg B's angles at the answer: the readings less their residuals, where read.
   const std::size_t b = Index(J::k1B);

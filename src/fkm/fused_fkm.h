@@ -33,13 +33,16 @@ namespace spmtwin::kin {
 // harmonic's error there is in the offset), and a play's p_j, independent of them and across
 // joints (but for joint_coefficients); errors of the legs' angles the solver's geometry has,
 // through each reading's derivative (leg_errors); and the whole answer by a common rotation
-// (a fixture's error). rad^2; the rotation's in the base frame.
+// (a fixture's error), which reaches it through the zero offsets the fixture set: added when
+// the answer reads a joint whose offset is still the zeroing's (rotation_via_offset; an
+// identification that solved the offset took it out). rad^2; the rotation's in the base frame.
 struct FusedCalibrationPrior {
   std::array<Eigen::Matrix3d, kMasterJointCount> offset_harmonic_rad2 = ZeroCovariances();
   MasterJointArray play_var_rad2{};
   MasterJointArray zeroed_at_rad{};
   std::array<bool, kMasterJointCount> zeroed{};
   Eigen::Matrix3d rotation_rad2 = Eigen::Matrix3d::Zero();
+  std::array<bool, kMasterJointCount> rotation_via_offset{};
   // Coefficients known jointly (an identification's, correlated across joints), in place of
   // their joints' entries in offset_harmonic_rad2: each a joint and a component (0: o, 1: c,
   // 2: s; not zeroed), and their covariance (rad^2, n x n row by row).
