@@ -17,8 +17,9 @@ namespace spmtwin::io {
 namespace {
 
 const std::vector<std::string> kMonteCarloColumns = {
-    "scenario",     "first_seed",  "seeds",         "shards",        "seed",     "method", "status",
-    "phi_mean_rad", "phi_std_rad", "rms_error_rad", "max_error_rad", "failures", "draws"};
+    "scenario",      "first_seed", "seeds",        "shards",      "seed",
+    "method",        "status",     "phi_mean_rad", "phi_std_rad", "rms_error_rad",
+    "max_error_rad", "failures",   "draws",        "nees_mean"};
 
 void WriteRows(OutputFile& file, const MonteCarloCampaign& campaign,
                const std::vector<MonteCarloRow>& rows) {
@@ -31,6 +32,10 @@ void WriteRows(OutputFile& file, const MonteCarloCampaign& campaign,
     csv.Integer(r.seed).Text(r.method).Text(r.status).Number(r.phi_mean_rad).Number(r.phi_std_rad);
     csv.Number(r.rms_error_rad).Number(r.max_error_rad).Number(r.failures);
     csv.Text(campaign.draws);
+    if (std::isnan(r.nees_mean))
+      csv.Text("");  // no covariance (or no figure: the status says which)
+    else
+      csv.Number(r.nees_mean);
     csv.EndRow();
   }
   file.Flush();
@@ -79,9 +84,10 @@ struct MonteCarloColumns {
         rms(csv.RequireColumn("rms_error_rad")),
         max(csv.RequireColumn("max_error_rad")),
         failures(csv.RequireColumn("failures")),
-        draws(csv.Column("draws")) {}
+        draws(csv.Column("draws")),
+        nees_mean(csv.Column("nees_mean")) {}
   int scenario, first_seed, seeds, shards, seed, method, status, phi_mean, phi_std, rms, max,
-      failures, draws;  // draws: -1 in a file written before the column
+      failures, draws, nees_mean;  // draws, nees_mean: -1 in a file written before the column
 };
 
 MonteCarloCampaign ReadCampaign(const CsvReader& csv, const MonteCarloColumns& c,
@@ -119,6 +125,11 @@ MonteCarloRow ReadRow(const CsvReader& csv, const MonteCarloColumns& c,
   r.rms_error_rad = csv.NumberOrNan(c.rms);
   r.max_error_rad = csv.NumberOrNan(c.max);
   r.failures = csv.NumberOrNan(c.failures);
+  if (c.nees_mean >= 0 && !csv.Text(c.nees_mean).empty()) {
+    r.nees_mean = csv.NumberOrNan(c.nees_mean);
+    if (!std::isnan(r.nees_mean) && !(r.nees_mean >= 0.0))
+      fail(fmt::format("seed {} ({}): nees_mean must be >= 0", r.seed, r.method));
+  }
   if (!std::isnan(r.failures) && !(r.failures >= 0.0 && r.failures == std::floor(r.failures)))
     fail(fmt::format("seed {} ({}): failures must be a count", r.seed, r.method));
   if (r.status == "ok" && !(std::isfinite(r.phi_mean_rad) && std::isfinite(r.phi_std_rad) &&

@@ -38,6 +38,9 @@ struct MonteCarloRow {
   // has no figure, never a 0 that an average would take.
   double phi_mean_rad = NAN, phi_std_rad = NAN, rms_error_rad = NAN, max_error_rad = NAN;
   double failures = NAN;  // the forward model's failed ticks
+  // The fused method's mean NEES over the run (its covariance's honesty: 3 when honest); NaN
+  // (an empty field) for the methods that give no covariance, or in a file from before it.
+  double nees_mean = NAN;
 };
 
 // A shard file being written: the header when the file is new, then each seed's rows,

@@ -70,6 +70,7 @@ std::vector<io::MonteCarloRow> RowsOf(std::uint32_t seed, const sim::RunSummary&
       row.rms_error_rad = m.rms_error_rad;
       row.max_error_rad = m.max_error_rad;
       row.failures = static_cast<double>(m.failures);
+      row.nees_mean = m.nees_mean;
     }
     rows.push_back(row);
   }
@@ -306,6 +307,7 @@ std::string MergeMonteCarlo(const io::MonteCarloTable& table) {
     m["phi_std_rad"].push_back(r.phi_std_rad);
     m["rms_error_rad"].push_back(r.rms_error_rad);
     m["max_error_rad"].push_back(r.max_error_rad);
+    if (std::isfinite(r.nees_mean)) m["nees_mean"].push_back(r.nees_mean);
   }
   if (values.empty()) {
     throw io::InputError(fmt::format(

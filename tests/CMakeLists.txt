@@ -130,6 +130,11 @@ set_tests_properties(one_device_fit PROPERTIES TIMEOUT 300)
 add_test(NAME paper_population
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper_population_check.py $<TARGET_FILE:spmtwin>)
 set_tests_properties(paper_population PROPERTIES TIMEOUT 300)
+# The fused covariance's NEES on the paper device after each calibration, over 30 held-out
+# devices, in [2, 4.5]; with the noise alone far above (issue 23, item 5; ~30 s).
+add_test(NAME fused_nees
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fused_nees_check.py $<TARGET_FILE:spmtwin>)
+set_tests_properties(fused_nees PROPERTIES TIMEOUT 900)
 
 # Sweeps beyond one machine (issue 14): the Slurm scripts on a one-node cluster brought up
 # for the test, and the README's GNU parallel commands; each merged result must equal the

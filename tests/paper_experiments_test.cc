@@ -3,10 +3,12 @@
 // sensor and calibration sections.
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "io/csv_table.h"
 #include "io/input_error.h"
@@ -113,6 +115,16 @@ TEST_F(MonteCarlo, ShardsMergeToTheUnshardedRun) {
   EXPECT_EQ(MergeMonteCarlo(as_one), MergeMonteCarlo(unsharded_table));
   // Each seed differs: the draws follow the seed.
   EXPECT_NE(unsharded[0].phi_std_rad, unsharded[3].phi_std_rad);
+  // The fused method's NEES per seed (and no other method's: they give no covariance), merged.
+  for (const MonteCarloRow& r : unsharded) {
+    if (r.method == "fused")
+      EXPECT_GT(r.nees_mean, 0.0) << r.seed;  // NaN fails too
+    else
+      EXPECT_TRUE(std::isnan(r.nees_mean)) << r.seed << " " << r.method;
+  }
+  const nlohmann::json result = nlohmann::json::parse(MergeMonteCarlo(unsharded_table));
+  EXPECT_EQ(result["methods"]["fused"]["nees_mean"]["n"], 5);
+  EXPECT_FALSE(result["methods"]["classic"].contains("nees_mean"));
   // A shard missing: refused, naming the missing seeds and their file.
   try {
     MergeMonteCarlo(ReadMonteCarloRows({shard_files[0], shard_files[2]}));

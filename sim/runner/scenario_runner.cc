@@ -390,6 +390,8 @@ std::vector<MethodFigures> MethodFiguresOf(const nlohmann::ordered_json& summary
     f.phi_error_std_rad = m.value("phi_error_std_rad", 0.0);
     f.failures = m.value("failures", 0L);
     f.median_solve_ns = m.value("median_solve_ns", 0.0);
+    // null in the summary when no tick had a finite NEES.
+    if (m.contains("nees_mean") && m["nees_mean"].is_number()) f.nees_mean = m["nees_mean"];
     figures.push_back(f);
   }
   return figures;

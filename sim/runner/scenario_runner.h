@@ -4,6 +4,7 @@
 // and the PNG snapshots.
 #pragma once
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -110,6 +111,7 @@ struct MethodFigures {
   double phi_error_mean_rad = 0.0, phi_error_std_rad = 0.0;  // Table 2 of the paper
   long failures = 0;
   double median_solve_ns = 0.0;
+  double nees_mean = NAN;  // the fused method's (no other gives a covariance)
 };
 // Every method of the summary, in its order (none when the run had no fkm_monitor).
 std::vector<MethodFigures> MethodFiguresOf(const nlohmann::ordered_json& summary);
