@@ -20,6 +20,7 @@
 #include "src/master/master_geometry.h"
 #include "src/master/workspace.h"
 #include "src/sensors/sensor_model.h"
+#include "src/teleop/operator_impedance.h"
 #include "src/trajectory/hand_trajectory.h"
 
 namespace spmtwin::io {
@@ -125,6 +126,11 @@ struct Scenario {
   // The hand lets go of the handle at this time (s) and stays off (the grip's weld turned
   // off); infinity: it holds the handle to the end.
   double hand_release_s = std::numeric_limits<double>::infinity();
+  // The operator's hand as an impedance on the grip (hand.operator: a preset or its values),
+  // in place of the model's weld; none: the weld. hand_operator_name: the preset's ("custom"
+  // when a value was changed).
+  std::optional<kin::OperatorImpedance> hand_operator;
+  std::string hand_operator_name;
   TissueSpec tissue;
   bool sensors_enabled = false;  // false: exact sensors (the model angles)
   kin::MasterSensorSpec sensors;

@@ -128,7 +128,52 @@ kin::HandTrajectory RandomHandSpec::Draw(double duration_s) const {
              : kin::HandTrajectory::RandomInWorkspace(seed, duration_s, segment_s, workspace);
 }
 
+// hand.operator: a preset's name, or a map of its values over a preset's (firm by default).
+void LoadOperator(YamlMap& hand, Scenario& s) {
+  hand.Allow("operator");
+  if (!hand.Has("operator")) return;
+  const auto preset = [](YamlMap& where, const std::string& key, const std::string& name) {
+    const std::optional<kin::OperatorImpedance> values = kin::OperatorImpedance::Preset(name);
+    if (!values) {
+      where.Fail(key, fmt::format("'{}' is not an operator preset ({})", name,
+                                  kin::OperatorImpedance::kPresetNames));
+    }
+    return *values;
+  };
+  if (!hand.Raw("operator").IsMap()) {
+    s.hand_operator_name = hand.String("operator");
+    s.hand_operator = preset(hand, "operator", s.hand_operator_name);
+    return;
+  }
+  YamlMap map = hand.Map("operator");
+  s.hand_operator_name = map.String("preset", "firm");
+  kin::OperatorImpedance o = preset(map, "preset", s.hand_operator_name);
+  const kin::OperatorImpedance base = o;
+  o.mass_kg = map.Number("mass_kg", kin::Range::Closed(0.0, 5.0), o.mass_kg, "kg");
+  o.stiffness_N_per_m =
+      map.Number("stiffness_N_per_m", kin::Range::AboveUpTo(0.0, 1e5), o.stiffness_N_per_m, "N/m");
+  o.damping_Ns_per_m =
+      map.Number("damping_Ns_per_m", kin::Range::Closed(0.0, 1e3), o.damping_Ns_per_m, "N s/m");
+  o.inertia_kgm2 =
+      map.Number("inertia_kgm2", kin::Range::Closed(0.0, 0.1), o.inertia_kgm2, "kg m^2");
+  o.rotational_stiffness_Nm_per_rad =
+      map.Number("rotational_stiffness_Nm_per_rad", kin::Range::AboveUpTo(0.0, 1e3),
+                 o.rotational_stiffness_Nm_per_rad, "N m/rad");
+  o.rotational_damping_Nms_per_rad =
+      map.Number("rotational_damping_Nms_per_rad", kin::Range::Closed(0.0, 100.0),
+                 o.rotational_damping_Nms_per_rad, "N m s/rad");
+  map.Finish();
+  const bool same = o.mass_kg == base.mass_kg && o.stiffness_N_per_m == base.stiffness_N_per_m &&
+                    o.damping_Ns_per_m == base.damping_Ns_per_m &&
+                    o.inertia_kgm2 == base.inertia_kgm2 &&
+                    o.rotational_stiffness_Nm_per_rad == base.rotational_stiffness_Nm_per_rad &&
+                    o.rotational_damping_Nms_per_rad == base.rotational_damping_Nms_per_rad;
+  if (!same) s.hand_operator_name = "custom";
+  s.hand_operator = o;
+}
+
 void LoadHandSection(YamlMap& hand, const std::string& scenario_path, Scenario& s) {
+  LoadOperator(hand, s);
   s.hand_slider_m = LoadProfile(hand, "slider_m");
   s.hand_trigger_rad = LoadProfile(hand, "trigger_rad");
   if (hand.Has("release_s"))

@@ -9,6 +9,7 @@ add_library(spmtwin_sim
   mujoco_model.cc
   control_loop.cc
   master_binding.cc
+  operator_hand.cc
   slave_binding.cc
   slave_forces.cc
   master_statics.cc

@@ -43,6 +43,7 @@ bool ControlLoop::BeginStep() {
   step_time_s_ = data_->time;
   if (before_step_) before_step_(step_time_s_, data_);
   mj_step1(model_, data_);
+  if (after_positions_) after_positions_(data_);
   // Tick k is due from time k * period (the tolerance absorbs the rounding of summed steps).
   const double next_tick_time = static_cast<double>(ticks_) * control_period_s_;
   if (step_time_s_ < next_tick_time - 1e-6 * model_->opt.timestep) return false;

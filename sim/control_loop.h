@@ -53,6 +53,11 @@ class ControlLoop {
   void BeforeStep(std::function<void(double time_s, mjData* data)> callback) {
     before_step_ = std::move(callback);
   }
+  // Called after every step's positions and velocities (mj_step1), before the tick's
+  // controllers: e.g. to apply a force that depends on them (the operator's hand).
+  void AfterPositions(std::function<void(mjData* data)> callback) {
+    after_positions_ = std::move(callback);
+  }
   // Called after every physics step (mj_step2), with the state integrated and the step's
   // contacts, constraint forces and acceleration-stage sensors, e.g. to read force sensors.
   void AfterStep(std::function<void(const mjData* data)> callback) {
@@ -99,6 +104,7 @@ class ControlLoop {
   std::function<void(double, mjData*)> before_step_;
   std::function<void(const ControlTick&)> after_tick_;
   std::function<void(const mjData*)> after_step_;
+  std::function<void(mjData*)> after_positions_;
   std::int64_t steps_ = 0, ticks_ = 0;
   double step_time_s_ = 0.0;  // the time of the state being stepped
   int warnings_seen_ = 0;

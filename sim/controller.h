@@ -195,6 +195,10 @@ struct ControllerContext {
   // What the scenario's calibration leaves on the readings (kin::CalibrationPriorOf), for the
   // fused model's covariance; nullptr without sensors or calibration.
   const kin::FusedCalibrationPrior* calibration_prior = nullptr;
+  // The operator's hand mass the model carries on the master's grip now (kg; hand.operator,
+  // 0 once it lets go): not the device's, so a controller built on the device's masses leaves
+  // it out (the operator carries its weight). nullptr without an operator model.
+  const double* hand_mass_on_grip_kg = nullptr;
 };
 
 // The table entry of a controller: what a plugin exports, and how built-ins register.

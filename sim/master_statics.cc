@@ -61,6 +61,7 @@ MasterStatics::MasterStatics(const mjModel* m) {
       moves |= master_body[static_cast<std::size_t>(a)];
     if (moves && m->body_mass[b] > 0.0) master_bodies_.push_back(b);
   }
+  grip_body_ = mj_name2id(m, mjOBJ_BODY, names::kGripBody);
   for (const char* leg : {"A", "B", "C"})
     closure_welds_.push_back(RequireId(m, mjOBJ_EQUALITY, names::ClosureWeld(leg)));
 }
@@ -104,14 +105,16 @@ Eigen::MatrixXd MasterStatics::AdmissibleVelocities(const mjModel* m, const mjDa
   return N;
 }
 
-MasterEfforts MasterStatics::GravityCompensation(const mjModel* m, const mjData* d) const {
+MasterEfforts MasterStatics::GravityCompensation(const mjModel* m, const mjData* d,
+                                                 double carried_on_grip_kg) const {
   // G = sum over the master's bodies of Jcom^T m g: the generalized gravity force.
   Eigen::VectorXd G = Eigen::VectorXd::Zero(m->nv);
   Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jacp(3, m->nv);
   const Eigen::Map<const Eigen::Vector3d> gravity(m->opt.gravity);
   for (int b : master_bodies_) {
     mj_jacBodyCom(m, d, jacp.data(), nullptr, b);
-    G += jacp.transpose() * (m->body_mass[b] * gravity);
+    const double mass = m->body_mass[b] - (b == grip_body_ ? carried_on_grip_kg : 0.0);
+    G += jacp.transpose() * (mass * gravity);
   }
   const Eigen::VectorXd efforts = -AdmissibleVelocities(m, d).transpose() * G;
   MasterEfforts out;

@@ -41,7 +41,10 @@ class MasterStatics {
   // The efforts that hold the master still against gravity (platform, legs, handle): the
   // free coordinates' share of the generalized gravity force, N^T (-G). The trigger's share is
   // left to the finger.
-  MasterEfforts GravityCompensation(const mjModel* m, const mjData* d) const;
+  // `carried_on_grip_kg`: a mass the model has on the grip that is not the device's (the
+  // operator's hand, whose weight the operator carries), left out.
+  MasterEfforts GravityCompensation(const mjModel* m, const mjData* d,
+                                    double carried_on_grip_kg = 0.0) const;
 
   // Actuator indices: the three motors (theta1A, theta1B, theta1C) and the slider's motor.
   const std::array<int, 3>& motors() const { return motors_; }
@@ -57,6 +60,7 @@ class MasterStatics {
   std::array<int, kMasterFreeCoordinates> free_dofs_{};
   std::vector<int> passive_dofs_;  // the master's other degrees of freedom
   std::vector<int> closure_welds_;
+  int grip_body_ = -1;
   std::vector<int> master_bodies_;  // with mass, on the master's degrees of freedom
 };
 

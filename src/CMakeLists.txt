@@ -28,6 +28,7 @@ add_library(spmtwin_kin
   teleop/wave_slave_end.cc
   teleop/teleop_stats.cc
   teleop/hold_steadiness.cc
+  teleop/operator_impedance.cc
   sensors/sensor_model.cc
   trajectory/hand_trajectory.cc
   trajectory/hand_reach.cc

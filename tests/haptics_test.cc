@@ -307,6 +307,77 @@ TEST_F(Haptics, TheGravityCompensatedMasterStaysWhereTheHandLeavesIt) {
               held, fallen);
 }
 
+// The operator's hand as an impedance (hand.operator): held still on the gravity-compensated
+// master, the grip stays where the hand holds it (the compensation leaves the hand's mass out
+// and the operator carries its weight: counted twice it would lift the grip by m g / k, 4.9 mm
+// for the firm hand); on the passive master the hand's work less the model's energy change is
+// dissipated (>= 0); the wrench is logged and the preset named in the summary.
+TEST_F(Haptics, TheOperatorsHandIsAnImpedanceWhoseWeightTheOperatorCarries) {
+  const fs::path dir = testing::FreshTestDir();
+  std::ofstream(dir / "still.yaml")
+      << "duration_s: 2\nmodel: " << kTeleopModel << "\n"
+      << "hand: {kind: waypoints, operator: firm, waypoints: [{time_s: 0, psi_deg: 20, "
+         "theta_deg: 15, phi_deg: 0}]}\n"
+      << "controllers:\n  - builtin: gravity_compensation\n"
+      << "  - {builtin: fkm_monitor, params: {methods: [classic]}}\nlog_solve_time: false\n";
+  const RunSummary still =
+      RunScenario(LoadScenario((dir / "still.yaml").string()), (dir / "still").string(), nullptr);
+  ASSERT_EQ(still.status, RunStatus::kOk) << still.message;
+  EXPECT_EQ(still.json["hand_port"]["operator"]["preset"], "firm");
+  std::ifstream in(dir / "still" / "log.csv");
+  io::CsvReader csv(in, "log.csv");
+  const int fz = csv.RequireColumn("hand_force_z_N"), fx = csv.RequireColumn("hand_force_x_N");
+  double worst_N = 0.0;
+  while (csv.Next())
+    worst_N = std::max({worst_N, std::abs(csv.Number(fz)), std::abs(csv.Number(fx))});
+  // The spring's force is its deflection: < 0.5 mm at 500 N/m.
+  EXPECT_LT(worst_N, 0.25) << "the grip is pushed off the hand";
+
+  io::Scenario passive = LoadScenario(kScenarios + "default.yaml");
+  passive.snapshots.times_s.clear();
+  passive.duration_s = 3.0;
+  passive.hand_operator = kin::OperatorImpedance::Preset("relaxed");
+  passive.hand_operator_name = "relaxed";
+  const RunSummary moved = RunScenario(passive, (dir / "passive").string(), nullptr);
+  ASSERT_EQ(moved.status, RunStatus::kOk) << moved.message;
+  const nlohmann::ordered_json& h = moved.json["hand_port"];
+  const double dissipated_J = h["work_J"].get<double>() - h["model_energy_change_J"].get<double>();
+  EXPECT_GT(h["work_in_J"].get<double>(), 1e-3);
+  EXPECT_GT(dissipated_J, 0.0);
+  EXPECT_LT(dissipated_J, h["work_in_J"].get<double>() + 1e-9);
+  RecordProperty("relaxed_passive_dissipated_mJ", testing::Scientific(1e3 * dissipated_J));
+
+  const auto error_of = [&](const std::string& operator_value) {
+    std::ofstream(dir / "bad.yaml")
+        << "duration_s: 1\nmodel: " << kTeleopModel
+        << "\nhand: {kind: random, seed: 1, segment_s: 1, operator: " << operator_value << "}\n";
+    try {
+      LoadScenario((dir / "bad.yaml").string());
+      return std::string();
+    } catch (const io::InputError& error) {
+      return std::string(error.what());
+    }
+  };
+  EXPECT_NE(error_of("gentle").find(
+                "hand.operator: 'gentle' is not an operator preset (relaxed, firm, tense)"),
+            std::string::npos)
+      << error_of("gentle");
+  EXPECT_NE(error_of("{stiffness_N_per_m: -3}").find("hand.operator.stiffness_N_per_m"),
+            std::string::npos)
+      << error_of("{stiffness_N_per_m: -3}");
+  EXPECT_NE(error_of("{preset: tense, grip: 3}").find("hand.operator.grip: unknown key"),
+            std::string::npos)
+      << error_of("{preset: tense, grip: 3}");
+  std::ofstream(dir / "custom.yaml")
+      << "duration_s: 1\nmodel: " << kTeleopModel
+      << "\nhand: {kind: random, seed: 1, segment_s: 1, operator: {preset: tense, mass_kg: 0.5}}\n";
+  const io::Scenario custom = LoadScenario((dir / "custom.yaml").string());
+  EXPECT_EQ(custom.hand_operator_name, "custom");
+  ASSERT_TRUE(custom.hand_operator.has_value());
+  EXPECT_EQ(custom.hand_operator->mass_kg, 0.5);
+  EXPECT_EQ(custom.hand_operator->stiffness_N_per_m, 1200.0);
+}
+
 // dVRK's behaviours: the motors hold the handle's orientation through a clutch (here the
 // hand lets go as the clutch goes down and nothing compensates gravity: without the hold
 // the handle falls), the alignment check refuses to engage a misaligned handle, and the

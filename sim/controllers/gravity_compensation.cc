@@ -10,7 +10,7 @@ std::unique_ptr<Controller> CreateGravityCompensation(const ControllerContext& c
   ControllerParams& params = *context.params;
   const double scale = params.Number("scale", 1.0);
   if (!(scale >= 0.0 && scale <= 2.0)) params.Fail("scale", "must be in [0, 2]");
-  return std::make_unique<GravityCompensation>(context.model, scale);
+  return std::make_unique<GravityCompensation>(context.model, scale, context.hand_mass_on_grip_kg);
 }
 
 // Clamps to [-limit, limit]; says whether it had to.
@@ -28,7 +28,8 @@ const ControllerPlugin kGravityCompensationPlugin = {
     CreateGravityCompensation};
 
 void GravityCompensation::Update(const ControlTick& tick, ActuatorCommands& commands) {
-  MasterEfforts e = statics_.GravityCompensation(tick.model, tick.data);
+  MasterEfforts e = statics_.GravityCompensation(
+      tick.model, tick.data, hand_mass_on_grip_kg_ != nullptr ? *hand_mass_on_grip_kg_ : 0.0);
   saturated_ = false;
   for (int k = 0; k < 3; ++k) {
     e.motor_torques_Nm(k) =

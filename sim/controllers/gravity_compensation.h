@@ -13,7 +13,9 @@ namespace spmtwin::sim {
 
 class GravityCompensation : public Controller {
  public:
-  GravityCompensation(const mjModel* model, double scale) : statics_(model), scale_(scale) {}
+  // `hand_mass_on_grip_kg` (may be null): ControllerContext's, left out of the masses.
+  GravityCompensation(const mjModel* model, double scale, const double* hand_mass_on_grip_kg)
+      : statics_(model), scale_(scale), hand_mass_on_grip_kg_(hand_mass_on_grip_kg) {}
   void Update(const ControlTick& tick, ActuatorCommands& commands) override;
   void Record(const ControlTick& tick, LogRow& row) override;
   void Summarize(SummaryWriter& summary) const override;
@@ -21,6 +23,7 @@ class GravityCompensation : public Controller {
  private:
   MasterStatics statics_;
   double scale_;
+  const double* hand_mass_on_grip_kg_;
   MasterEfforts last_;
   bool saturated_ = false;
   double max_torque_Nm_ = 0.0, max_slider_N_ = 0.0;

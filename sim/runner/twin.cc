@@ -205,6 +205,9 @@ void Twin::LoadModel(ModelCache* models) {
     model_->opt.timestep = scenario_.physics_timestep_s;
     master_ = std::make_unique<MasterBinding>(model_.get());
     SetTissue(scenario_, model_.get());
+    if (scenario_.hand_operator)
+      operator_hand_ = std::make_unique<OperatorHand>(model_.get(), *scenario_.hand_operator,
+                                                      scenario_.hand_operator_name);
   } catch (const MujocoError& error) {
     throw io::InputError(fmt::format("{}: model: {}", scenario_.source, error.what()));
   }
@@ -219,13 +222,20 @@ void Twin::DriveHand() {
   }
   loop_->BeforeStep([this, grip_weld](double t, mjData* d) {
     if (t >= scenario_.hand_release_s && grip_weld >= 0) {
-      model_->eq_active[grip_weld] = 0;  // hands off: the handle is left to the motors
+      // Hands off: the handle is left to the motors.
+      if (operator_hand_)
+        operator_hand_->Release(model_.get(), d);
+      else
+        model_->eq_active[grip_weld] = 0;
       master_->SetFinger(d, 0.0);
       return;
     }
     master_->SetHand(d, scenario_.hand.At(t), scenario_.hand_slider_m.At(t));
     master_->SetFinger(d, scenario_.hand_trigger_rad.At(t));
   });
+  if (operator_hand_) {
+    loop_->AfterPositions([this](mjData* d) { operator_hand_->Apply(model_.get(), d); });
+  }
 }
 
 void Twin::AddSlaveForces() {
@@ -241,7 +251,8 @@ void Twin::AddSlaveForces() {
 void Twin::WatchAfterEachStep() {
   hand_port_ = std::make_unique<HandPortRecorder>(
       model_.get(), mj_name2id(model_.get(), mjOBJ_EQUALITY, mjcf::names::kHandGripWeld),
-      master_->finger());
+      master_->finger(), operator_hand_.get(),
+      mj_name2id(model_.get(), mjOBJ_BODY, mjcf::names::kGripBody));
   loop_->AfterStep([this](const mjData* d) {
     if (slave_forces_) slave_forces_->Update(model_.get(), d);
     hand_port_->Update(model_.get(), d);
@@ -323,6 +334,7 @@ void Twin::AddController(const io::Scenario& scenario, const io::ControllerSpec&
   context.joint_reading_std_rad = scenario.sensors_enabled ? &reading_std_rad_ : nullptr;
   context.master_model = &*master_model_;
   context.calibration_prior = calibration_prior_ ? &*calibration_prior_ : nullptr;
+  context.hand_mass_on_grip_kg = operator_hand_ ? &operator_hand_->carried_mass_kg() : nullptr;
   context.control_rate_hz = scenario.control_rate_hz;
   context.duration_s = scenario.duration_s;
   context.log_wall_clock = scenario.log_solve_time;

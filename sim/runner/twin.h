@@ -13,6 +13,7 @@
 #include "sim/controller.h"
 #include "sim/master_binding.h"
 #include "sim/mujoco_model.h"
+#include "sim/operator_hand.h"
 #include "sim/runner/controller_registry.h"
 #include "sim/runner/model_cache.h"
 #include "sim/runner/twin_recorders.h"
@@ -92,6 +93,7 @@ class Twin {
   std::unique_ptr<MechanismRecorder> mechanism_;
   std::unique_ptr<SlaveForceRecorder> slave_forces_;  // with a slave and its tissue
   std::unique_ptr<HandPortRecorder> hand_port_;       // the energy through the hand's port
+  std::unique_ptr<OperatorHand> operator_hand_;       // hand.operator's (else the weld holds)
   std::vector<Recorder*> log_recorders_;
   std::vector<const Recorder*> summary_recorders_;
 };

@@ -89,17 +89,22 @@ void SlaveForceRecorder::Summarize(SummaryWriter& out) const {
   out.EndObject();
 }
 
-HandPortRecorder::HandPortRecorder(const mjModel* model, int grip_weld, int finger_actuator)
+HandPortRecorder::HandPortRecorder(const mjModel* model, int grip_weld, int finger_actuator,
+                                   const OperatorHand* operator_hand, int grip_body)
     : grip_weld_(grip_weld),
       finger_(finger_actuator),
+      operator_hand_(operator_hand),
+      grip_body_(grip_body),
       scratch_(static_cast<std::size_t>(model->nv)) {}
 
 double HandPortRecorder::MechanicalEnergy(const mjModel* m, const mjData* d) {
   double potential = 0.0;
   for (int b = 1; b < m->nbody; ++b) {
     if (m->body_mocapid[b] >= 0) continue;  // moved by the scenario, not by the dynamics
-    for (int a = 0; a < 3; ++a)
-      potential -= m->body_mass[b] * m->opt.gravity[a] * d->xipos[3 * b + a];
+    double mass = m->body_mass[b];
+    if (b == grip_body_ && operator_hand_ != nullptr && operator_hand_->holding())
+      mass -= operator_hand_->impedance().mass_kg;  // its weight carried by the operator
+    for (int a = 0; a < 3; ++a) potential -= mass * m->opt.gravity[a] * d->xipos[3 * b + a];
   }
   double* M_qvel = scratch_.data();
   mj_mulM(m, d, M_qvel, d->qvel);
@@ -109,7 +114,7 @@ double HandPortRecorder::MechanicalEnergy(const mjModel* m, const mjData* d) {
 }
 
 void HandPortRecorder::Update(const mjModel* m, const mjData* d) {
-  double power = 0.0;
+  double power = operator_hand_ != nullptr ? operator_hand_->power_W() : 0.0;
   if (grip_weld_ >= 0 && m->eq_active[grip_weld_]) {
     for (int r = 0; r < d->nefc; ++r) {
       if (d->efc_type[r] == mjCNSTR_EQUALITY && d->efc_id[r] == grip_weld_)
@@ -130,6 +135,13 @@ void HandPortRecorder::Record(const ControlTick& tick, LogRow& row) {
   (void)tick;
   row.Number("hand_power_W", power_W_);
   row.Number("hand_work_J", work_J_);
+  if (operator_hand_ == nullptr) return;
+  const kin::HandWrench& w = operator_hand_->wrench();
+  static constexpr const char* kForce[] = {"hand_force_x_N", "hand_force_y_N", "hand_force_z_N"};
+  static constexpr const char* kMoment[] = {"hand_moment_x_Nm", "hand_moment_y_Nm",
+                                            "hand_moment_z_Nm"};
+  for (int a = 0; a < 3; ++a) row.Number(kForce[a], w.force_N[a]);
+  for (int a = 0; a < 3; ++a) row.Number(kMoment[a], w.moment_Nm[a]);
 }
 
 void HandPortRecorder::Summarize(SummaryWriter& out) const {
@@ -139,6 +151,18 @@ void HandPortRecorder::Summarize(SummaryWriter& out) const {
   out.Number("work_out_J", work_out_J_);
   out.Number("received_max_J", received_max_J_);
   out.Number("model_energy_change_J", last_energy_J_ - first_energy_J_);
+  if (operator_hand_ != nullptr) {
+    const kin::OperatorImpedance& o = operator_hand_->impedance();
+    out.BeginObject("operator");
+    out.Text("preset", operator_hand_->name());
+    out.Number("mass_kg", o.mass_kg);
+    out.Number("stiffness_N_per_m", o.stiffness_N_per_m);
+    out.Number("damping_Ns_per_m", o.damping_Ns_per_m);
+    out.Number("inertia_kgm2", o.inertia_kgm2);
+    out.Number("rotational_stiffness_Nm_per_rad", o.rotational_stiffness_Nm_per_rad);
+    out.Number("rotational_damping_Nms_per_rad", o.rotational_damping_Nms_per_rad);
+    out.EndObject();
+  }
   out.EndObject();
 }
 

@@ -8,6 +8,7 @@
 
 #include "sim/controller.h"
 #include "sim/master_binding.h"
+#include "sim/operator_hand.h"
 #include "sim/slave_forces.h"
 #include "src/math/statistics.h"
 #include "src/trajectory/hand_trajectory.h"
@@ -51,9 +52,16 @@ class MechanismRecorder final : public Recorder {
 // (the most the operator had received net at any time), and the model's mechanical energy
 // change (kinetic + gravity's potential of every body but the mocap ones, first step to last;
 // for a passive device the hand's work minus it is what damping and friction dissipated).
+// With the operator's hand as an impedance (hand.operator), the power is its wrench's on the
+// grip (force . velocity + moment . angular velocity), and the log has the wrench:
+// hand_force_{x,y,z}_N, hand_moment_{x,y,z}_Nm (base frame, about the grip's centre of mass).
 class HandPortRecorder final : public Recorder {
  public:
-  HandPortRecorder(const mjModel* model, int grip_weld, int finger_actuator);
+  // With `operator_hand` (may be null; it outlives the recorder), the power is its wrench's on
+  // the grip (body `grip_body`), whose centre carries the hand's mass: the mechanical energy
+  // leaves out that mass's weight, which the operator carries.
+  HandPortRecorder(const mjModel* model, int grip_weld, int finger_actuator,
+                   const OperatorHand* operator_hand = nullptr, int grip_body = -1);
   void Update(const mjModel* m, const mjData* d);
   void Record(const ControlTick& tick, LogRow& row) override;
   void Summarize(SummaryWriter& summary) const override;
@@ -62,6 +70,8 @@ class HandPortRecorder final : public Recorder {
   double MechanicalEnergy(const mjModel* m, const mjData* d);
 
   int grip_weld_, finger_;
+  const OperatorHand* operator_hand_;
+  int grip_body_;
   std::vector<double> scratch_;  // M qvel
   double power_W_ = 0.0, work_J_ = 0.0, work_in_J_ = 0.0, work_out_J_ = 0.0;
   double received_max_J_ = 0.0;
