@@ -5,6 +5,7 @@
 # verdict holds only when it holds for every operator (docs/haptics.md, "The operator").
 #   build/apps/spmtwin sweep sweeps/haptic_operator_sweep.yaml --jobs 2
 #   build/apps/spmtwin merge out/haptic_operator_sweep/sweep_*_of_1.csv --out out/haptic_operator.json
+#   scripts/verdict_over_operators.py out/haptic_operator.json out/haptic_operator_verdict
 name: haptic_operator_sweep
 scenario: ../sim/scenarios/haptic_palpation.yaml
 seeds: 1

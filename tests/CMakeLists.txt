@@ -136,6 +136,11 @@ set_tests_properties(paper_population PROPERTIES TIMEOUT 300)
 add_test(NAME fused_nees
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fused_nees_check.py $<TARGET_FILE:spmtwin>)
 set_tests_properties(fused_nees PROPERTIES TIMEOUT 900)
+# scripts/verdict_over_operators.py on a two-run sweep (issue 24): a cell is stable only for
+# every operator; bad sweeps refused (~3 s).
+add_test(NAME verdict_over_operators
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/verdict_over_operators_check.py $<TARGET_FILE:spmtwin>)
+set_tests_properties(verdict_over_operators PROPERTIES TIMEOUT 300)
 
 # Sweeps beyond one machine (issue 14): the Slurm scripts on a one-node cluster brought up
 # for the test, and the README's GNU parallel commands; each merged result must equal the
