@@ -84,6 +84,8 @@ def main():
     if len(sys.argv) != 3:
         refuse("usage: verdict_over_operators.py SWEEP.json OUT")
     path, out = sys.argv[1], sys.argv[2]
+    if os.path.abspath(out + ".json") == os.path.abspath(path):
+        refuse(f"{out}.json would overwrite the sweep it reads: choose another OUT")
     try:
         with open(path) as f:
             sweep = json.load(f)

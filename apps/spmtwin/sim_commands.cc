@@ -193,7 +193,9 @@ void PrintTeleopFigures(const nlohmann::ordered_json& summary) {
                Figure(w, "window_start_s"), Figure(w, "window_end_s"),
                Figure(w, "tissue_force_mean_N"), Figure(w, "tissue_force_std_N"),
                Figure(w, "oscillation_percent"), Figure(w, "left_tissue_ticks"),
-               Figure(w, "stable") == 1.0 ? "stable" : "not stable");
+               Figure(w, "stable") == 1.0
+                   ? std::string("stable")
+                   : "not stable (" + w.value("unstable_because", std::string("?")) + ")");
   }
 }
 

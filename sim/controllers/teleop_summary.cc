@@ -100,12 +100,21 @@ void WriteStability(const HapticOptions& h, const kin::TeleopSummary& t, Summary
   out.Number("contact_force_std_N", t.window_contact_force_N.population_std());
   out.Number("contact_oscillation_percent", oscillation(t.window_contact_force_N));
   out.Integer("contact_lost_ticks", t.window_contact_lost_ticks);
-  // Judged from the samples (drift, amplitude, envelope growth: src/teleop/hold_steadiness.h),
-  // beside the ratio above; not yet the verdict (issue 24).
-  WriteHold("tissue_hold", t.window_tissue_hold.Judge(), out);
-  WriteHold("contact_hold", t.window_contact_hold.Judge(), out);
-  out.Integer("stable",
-              oscillation_percent < kStableOscillationPercent && t.window_left_tissue_ticks == 0);
+  // The verdict, from the samples of both forces (drift, amplitude, envelope growth:
+  // src/teleop/hold_steadiness.h): the tissue model's, which its damper smooths, and the
+  // contact's, which it does not; the ratio above is a figure beside it, not the verdict (it
+  // passes growths, drifts and limit cycles: issue 24).
+  const kin::HoldVerdict tissue = t.window_tissue_hold.Judge();
+  const kin::HoldVerdict contact = t.window_contact_hold.Judge();
+  WriteHold("tissue_hold", tissue, out);
+  WriteHold("contact_hold", contact, out);
+  const bool stable = tissue.steady && contact.steady && t.window_left_tissue_ticks == 0;
+  out.Integer("stable", stable);
+  out.Text("unstable_because", stable                           ? ""
+                               : t.window_left_tissue_ticks > 0 ? "the instrument left the tissue"
+                               : !tissue.steady                 ? "tissue force: " + tissue.reason
+                                                : "contact force: " + contact.reason);
+  out.Integer("ratio_below_10_percent", oscillation_percent < kStableOscillationPercent);
   out.EndObject();
 }
 

@@ -15,8 +15,8 @@ struct TeleopChannelEnergies {
   double master_observer_min_J = 0.0, slave_observer_min_J = 0.0;  // < 0: the channel was active
 };
 
-// The stability verdict over the window: the tissue's force within this of its mean (std,
-// percent) and the instrument never off the tissue.
+// The old criterion, the tissue force's std within this of its mean (percent), reported beside
+// the verdict as ratio_below_10_percent; the verdict is the holds' (teleop_summary.cc).
 inline constexpr double kStableOscillationPercent = 10.0;
 
 void WriteTeleopSummary(const TeleopOptions& options, const kin::TeleopSummary& summary,
