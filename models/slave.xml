@@ -39,7 +39,7 @@
     <geom type="capsule" size="0.018" fromto="0 0.258564064606 0.34 0 0.173205080757 0.42" material="slave_joint"/>
     <body name="tissue" pos="0 0 0.16">
       <joint name="tissue_indentation" type="slide" axis="0 0 1" limited="true" range="-0.04 0.005" stiffness="500" springref="0.0001962" damping="2" armature="0"/>
-      <geom name="tissue" type="box" size="0.09 0.09 0.03" mass="0.01" material="tissue" contype="0" conaffinity="1" priority="1" solref="0.001 1" solimp="0.99 0.999 0.0005" friction="0.8 0.005 0.0001"/>
+      <geom name="tissue" type="box" size="0.09 0.09 0.03" mass="0.01" material="tissue" contype="0" conaffinity="1" priority="1" solref="0.004 1" solimp="0.95 0.99 0.001" friction="0.8 0.005 0.0001"/>
     </body>
     <geom type="cylinder" size="0.012 0.003" pos="0 0 0.32" rgba="0.95 0.9 0.3 0.5" group="1"/>
     <body name="slave_link1" pos="0 0 0.32" quat="0.408248290464 0.707106781187 -0.5 0.288675134595">

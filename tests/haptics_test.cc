@@ -194,7 +194,11 @@ TEST_F(Haptics, PalpationMeetsTheTrackingAndRenderingTargets) {
   EXPECT_GT(t["tissue_contact_ticks"].get<long>(), 1000);  // it did press the tissue
   // The rendered wrench, scaled back, against the environment's: within 10 % of the peak.
   const nlohmann::ordered_json& f = t["force_feedback"];
-  EXPECT_GT(f["environment_axial_peak_N"].get<double>(), 1.0);
+  // It pressed, and its peak is the hold's force: no contact spike above it (with the 1 ms
+  // contact the peak read 1.23 N over a 0.80 N hold, the jaws chattering; issue 24, item 5).
+  const double peak_N = f["environment_axial_peak_N"].get<double>();
+  EXPECT_GT(peak_N, 0.5);
+  EXPECT_LT(peak_N, 1.1 * t["stability"]["tissue_force_mean_N"].get<double>());
   EXPECT_LE(f["axial_rms_error_percent_of_peak"].get<double>(), 10.0);
   EXPECT_LE(f["moment_rms_error_percent_of_peak"].get<double>(), 10.0);
   EXPECT_EQ(t["stability"]["stable"], 1);

@@ -48,10 +48,11 @@ std::string CamerasColumnAndTissue(const kin::SlaveKinematics& slave, const Slav
   w += fmt::format(
       R"(    <body name="{body}" pos="{pos}">
       <joint name="{joint}" type="slide" axis="0 0 1" limited="true" range="-{max_indentation} 0.005" stiffness="{k}" springref="{sag}" damping="{c}" armature="0"/>
-      <geom name="{geom}" type="box" size="0.09 0.09 0.03" mass="{mass}" material="tissue" contype="0" conaffinity="1" priority="1" solref="0.001 1" solimp="0.99 0.999 0.0005" friction="0.8 0.005 0.0001"/>
+      <geom name="{geom}" type="box" size="0.09 0.09 0.03" mass="{mass}" material="tissue" contype="0" conaffinity="1" priority="1" solref="{contact_timeconst} 1" solimp="0.95 0.99 0.001" friction="0.8 0.005 0.0001"/>
     </body>
     <geom type="cylinder" size="0.012 0.003" pos="{rcm}" rgba="0.95 0.9 0.3 0.5" group="1"/>
 )",
+      fmt::arg("contact_timeconst", Num(o.tissue_contact_timeconst_s)),
       fmt::arg("body", names::kTissueBody), fmt::arg("joint", names::kTissueJoint),
       fmt::arg("geom", names::kTissueGeom),
       fmt::arg("pos", Vec(rcm - (o.tissue_depth_m + 0.03) * Vector3d::UnitZ())),

@@ -33,12 +33,16 @@ struct SlaveModelOptions {
   // The tissue's mechanics: its top moves down by the indentation d against a spring and a
   // damper, F = k d + c d' (a Kelvin-Voigt element; soft organs 200-2000 N/m). The block
   // rides on a vertical slide whose spring rests where gravity leaves the surface at
-  // tissue_depth_m. The instrument meets it through a stiff contact (a 1 ms time constant),
-  // so the tip's depth below the rest surface is the indentation to well under a mm.
+  // tissue_depth_m. The instrument meets it through a contact of this time constant (solref;
+  // solimp 0.95-0.99 over 1 mm): 4 ms, eight physics steps. At 1 ms, two steps, MuJoCo's
+  // floor, the light jaws chattered on the block: single-step drops to 0 and 2x spikes of
+  // the contact force during holds (issue 24, item 5); the tip's depth below the rest surface
+  // is still the indentation to well under a mm.
   // A scenario's `tissue` section overrides k and c in the compiled model.
   double tissue_stiffness_N_per_m = 500.0;
   double tissue_damping_Ns_per_m = 2.0;
   double tissue_mass_kg = 0.01;
+  double tissue_contact_timeconst_s = 0.004;
   double tissue_max_indentation_m = 0.04;
   // The instrument's distal part beyond its force/torque sensor (the wrist and the jaws).
   double wrist_mass_kg = 0.002;
