@@ -163,12 +163,7 @@ void LoadOperator(YamlMap& hand, Scenario& s) {
       map.Number("rotational_damping_Nms_per_rad", kin::Range::Closed(0.0, 100.0),
                  o.rotational_damping_Nms_per_rad, "N m s/rad");
   map.Finish();
-  const bool same = o.mass_kg == base.mass_kg && o.stiffness_N_per_m == base.stiffness_N_per_m &&
-                    o.damping_Ns_per_m == base.damping_Ns_per_m &&
-                    o.inertia_kgm2 == base.inertia_kgm2 &&
-                    o.rotational_stiffness_Nm_per_rad == base.rotational_stiffness_Nm_per_rad &&
-                    o.rotational_damping_Nms_per_rad == base.rotational_damping_Nms_per_rad;
-  if (!same) s.hand_operator_name = "custom";
+  if (!(o == base)) s.hand_operator_name = "custom";
   s.hand_operator = o;
 }
 

@@ -34,6 +34,7 @@ struct OperatorImpedance {
   static constexpr const char* kPresetNames = "relaxed, firm, tense";
   // The translational damping ratio with the hand's mass alone (the grip's is negligible).
   double DampingRatio() const;
+  bool operator==(const OperatorImpedance&) const = default;
 };
 
 // A grip's (or a target's) pose and velocity: its centre of mass in the base frame (m), its
