@@ -290,8 +290,9 @@ std::unique_ptr<MasterSensorStage> Twin::MakeSensors(const io::Scenario& scenari
       throw io::InputError(scenario.source + ": calibration: the reference pose is unreachable");
     }
     fixture_error_rad = error.norm();
-    calibration_prior_ =
-        kin::CalibrationPriorOf(scenario.sensors, scenario.calibration, scenario.geometry, nullptr);
+    if (!scenario.identification.enabled)  // else the identified device's prior, below
+      calibration_prior_ = kin::CalibrationPriorOf(scenario.sensors, scenario.calibration,
+                                                   scenario.geometry, nullptr);
   }
   kin::MasterSensorModel& sensors = *model;
   auto stage = std::make_unique<MasterSensorStage>(*master_, std::move(model), fixture_error_rad);
