@@ -116,31 +116,29 @@ add_test(NAME accuracy_regression
                  --thresholds ${PROJECT_SOURCE_DIR}/tests/data/accuracy_thresholds.yaml
                  --out ${CMAKE_CURRENT_BINARY_DIR}/accuracy_regression --overwrite)
 
+# spmtwin_add_python_check(NAME SCRIPT TIMEOUT_S): tests/SCRIPT run by Debian's python3 on the
+# spmtwin binary (its one argument), the test failing with the script's exit.
+function(spmtwin_add_python_check name script timeout_s)
+  add_test(NAME ${name}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:spmtwin>)
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout_s})
+endfunction()
+
 # The paper_device preset reproduces Table 2 (issue 10): the checked-in scenario is the fit's
 # output, and its 20-seed Monte Carlo is within 15 % of the paper's six figures (~10 s).
-add_test(NAME paper_table2_reproduction
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper_device_check.py $<TARGET_FILE:spmtwin>)
-set_tests_properties(paper_table2_reproduction PROPERTIES TIMEOUT 600)
+spmtwin_add_python_check(paper_table2_reproduction paper_device_check.py 600)
 # scripts/fit_one_paper_device.py's whole chain, run small (issue 23, item 3): exit 0/1 as its
 # held-out verdict says, in- and out-of-sample losses, no held-out trial in the fit (~15 s).
-add_test(NAME one_device_fit
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/one_device_fit_check.py $<TARGET_FILE:spmtwin>)
-set_tests_properties(one_device_fit PROPERTIES TIMEOUT 300)
+spmtwin_add_python_check(one_device_fit one_device_fit_check.py 300)
 # scripts/paper_population.py's chain, run small (issue 23, item 2): the figures, the paper's
 # percentiles, the ordering's probability, a source removed, bad widths refused (~10 s).
-add_test(NAME paper_population
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/paper_population_check.py $<TARGET_FILE:spmtwin>)
-set_tests_properties(paper_population PROPERTIES TIMEOUT 300)
+spmtwin_add_python_check(paper_population paper_population_check.py 300)
 # The fused covariance's NEES on the paper device after each calibration, over 30 held-out
 # devices, in [2, 4.5]; with the noise alone far above (issue 23, item 5; ~30 s).
-add_test(NAME fused_nees
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fused_nees_check.py $<TARGET_FILE:spmtwin>)
-set_tests_properties(fused_nees PROPERTIES TIMEOUT 900)
+spmtwin_add_python_check(fused_nees fused_nees_check.py 900)
 # scripts/verdict_over_operators.py on a two-run sweep (issue 24): a cell is stable only for
 # every operator; bad sweeps refused (~3 s).
-add_test(NAME verdict_over_operators
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/verdict_over_operators_check.py $<TARGET_FILE:spmtwin>)
-set_tests_properties(verdict_over_operators PROPERTIES TIMEOUT 300)
+spmtwin_add_python_check(verdict_over_operators verdict_over_operators_check.py 300)
 
 # Sweeps beyond one machine (issue 14): the Slurm scripts on a one-node cluster brought up
 # for the test, and the README's GNU parallel commands; each merged result must equal the
